@@ -1,0 +1,73 @@
+#pragma once
+// One DEM step (MODEL.md section 2): kick, drift/rotate, broad search when needed, contact and
+// wall forces, kick. Owns what persists between steps besides the particles themselves: the
+// Verlet list and the tangential springs of every contact.
+#include <cstddef>
+#include <vector>
+
+#include "fluidbed/config.hpp"
+#include "fluidbed/dem/contact_force.hpp"
+#include "fluidbed/dem/neighbor_list.hpp"
+#include "fluidbed/dem/particle_state.hpp"
+
+namespace fluidbed {
+
+struct DemSettings {
+  Vec3 box_m = Vec3::Zero();
+  Vec3 gravity_m_s2 = Vec3::Zero();
+  Spherocylinder shape;
+  ContactConfig contact;
+  double dt_s = 1e-5;
+  double skin_m = 0.0;
+
+  static DemSettings from_config(const Config& config);
+};
+
+struct ContactStats {
+  std::size_t particle_contacts = 0;
+  std::size_t wall_contacts = 0;
+  double max_overlap_m = 0.0;  // deepest particle-particle or particle-wall overlap
+};
+
+class DemSolver {
+ public:
+  // The six box walls, in the order of the wall springs: x = 0, x = Lx, y = 0, y = Ly, z = 0, z = Lz.
+  static constexpr int kWalls = 6;
+  static constexpr int kWallSlotsPerParticle = 2 * kWalls;  // each shaft end against each wall
+
+  DemSolver(const DemSettings& settings, std::size_t particle_count);
+
+  // Forces at the current state, needed once before the first step.
+  void initialize(ParticleState& p);
+  void step(ParticleState& p);
+
+  // Held constant over the DEM steps (hydrodynamic forces of the coupling); zero by default.
+  std::vector<Vec3>& external_force() { return external_force_; }
+
+  const DemSettings& settings() const { return settings_; }
+  const ContactLaw& law() const { return law_; }
+  const ContactStats& contact_stats() const { return stats_; }
+  const NeighborList& neighbor_list() const { return neighbors_; }
+  // Elastic energy stored in the normal and tangential springs of all current contacts.
+  double contact_potential_energy(const ParticleState& p) const;
+
+ private:
+  void update_neighbors(ParticleState& p);
+  void compute_forces(ParticleState& p);
+  void add_wall_forces(ParticleState& p);
+
+  DemSettings settings_;
+  ContactLaw law_;
+  NeighborList neighbors_;
+  std::vector<Vec3> pair_spring_;  // tangential spring of each Verlet-list pair (zero: no contact)
+  std::vector<Vec3> wall_spring_;  // kWallSlotsPerParticle per particle
+  std::vector<Vec3> external_force_;
+  // Per-pair results of the parallel pair loop, summed in a fixed order so the result does not
+  // depend on the thread count.
+  std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+  std::vector<unsigned char> pair_touching_;
+  std::vector<Vec3> contact_velocity_, contact_angular_velocity_;
+  ContactStats stats_;
+};
+
+}  // namespace fluidbed

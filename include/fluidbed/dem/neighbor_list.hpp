@@ -1,0 +1,37 @@
+#pragma once
+// Broad search: a cell-linked list builds a Verlet list of candidate pairs, kept until some
+// particle's shaft end points have moved more than half the skin (then no pair outside the list
+// can have come into contact, because every shaft point moves no more than its end points).
+#include <cstddef>
+#include <vector>
+
+#include "fluidbed/dem/particle_state.hpp"
+
+namespace fluidbed {
+
+class NeighborList {
+ public:
+  // A pair is listed when its shaft (segment) distance is below contact range + skin.
+  void build(const ParticleState& p, const Spherocylinder& shape, const Vec3& box_m, double skin_m);
+  bool needs_rebuild(const ParticleState& p, const Spherocylinder& shape) const;
+
+  // Half list in CSR form: partners j > i of particle i are partners[begin(i) .. begin(i+1)),
+  // sorted ascending, so history can be carried over to the next list by a merge.
+  std::size_t begin(std::size_t i) const { return offsets_[i]; }
+  std::size_t pair_count() const { return partners_.size(); }
+  const std::vector<std::size_t>& offsets() const { return offsets_; }
+  const std::vector<int>& partners() const { return partners_; }
+  std::size_t builds() const { return builds_; }
+
+ private:
+  std::vector<std::size_t> offsets_;
+  std::vector<int> partners_;
+  std::vector<Vec3> end_a_at_build_, end_b_at_build_;
+  double skin_m_ = 0.0;
+  std::size_t builds_ = 0;
+  // Reused between builds so a rebuild does not allocate.
+  std::vector<int> cell_start_, cell_particles_, particle_cell_;
+  std::vector<std::vector<int>> per_particle_;
+};
+
+}  // namespace fluidbed

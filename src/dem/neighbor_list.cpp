@@ -1,0 +1,107 @@
+#include "fluidbed/dem/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fluidbed/dem/segment_distance.hpp"
+
+namespace fluidbed {
+
+void NeighborList::build(const ParticleState& p, const Spherocylinder& shape, const Vec3& box_m,
+                         double skin_m) {
+  const std::size_t n = p.size();
+  const double half = 0.5 * shape.shaft_length_m;
+  const double list_range = 2.0 * shape.radius_m + skin_m;
+  // Two centres whose shafts are within list_range are at most L + list_range apart.
+  const double cell_edge = shape.shaft_length_m + list_range;
+  int cells[3];
+  for (int a = 0; a < 3; ++a) cells[a] = std::max(1, static_cast<int>(std::floor(box_m[a] / cell_edge)));
+  const Vec3 inv_edge(cells[0] / box_m[0], cells[1] / box_m[1], cells[2] / box_m[2]);
+  const int cell_count = cells[0] * cells[1] * cells[2];
+
+  auto cell_coord = [&](const Vec3& x, int a) {
+    // Particles may poke out of the box by an overlap; they belong to the boundary cell.
+    return std::clamp(static_cast<int>(std::floor(x[a] * inv_edge[a])), 0, cells[a] - 1);
+  };
+
+  particle_cell_.resize(n);
+  cell_start_.assign(cell_count + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& x = p.position[i];
+    const int c = (cell_coord(x, 2) * cells[1] + cell_coord(x, 1)) * cells[0] + cell_coord(x, 0);
+    particle_cell_[i] = c;
+    ++cell_start_[c + 1];
+  }
+  for (int c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_particles_.resize(n);
+  {
+    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[particle_cell_[i]]++] = static_cast<int>(i);
+  }
+
+  end_a_at_build_.resize(n);
+  end_b_at_build_.resize(n);
+  per_particle_.resize(n);
+  const double range_sq = list_range * list_range;
+
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& xi = p.position[i];
+    const Vec3 ui = p.axis(i);
+    end_a_at_build_[i] = xi - half * ui;
+    end_b_at_build_[i] = xi + half * ui;
+    std::vector<int>& mine = per_particle_[i];
+    mine.clear();
+    const int ci[3] = {cell_coord(xi, 0), cell_coord(xi, 1), cell_coord(xi, 2)};
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int cz = ci[2] + dz;
+      if (cz < 0 || cz >= cells[2]) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int cy = ci[1] + dy;
+        if (cy < 0 || cy >= cells[1]) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int cx = ci[0] + dx;
+          if (cx < 0 || cx >= cells[0]) continue;
+          const int c = (cz * cells[1] + cy) * cells[0] + cx;
+          for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+            const int j = cell_particles_[k];
+            if (j <= static_cast<int>(i)) continue;
+            const Vec3& xj = p.position[j];
+            if ((xj - xi).squaredNorm() > (cell_edge * cell_edge)) continue;
+            const auto cp = segment_closest_points(xi, ui, half, xj, p.axis(j), half);
+            if (cp.distance_squared < range_sq) mine.push_back(j);
+          }
+        }
+      }
+    }
+    std::sort(mine.begin(), mine.end());
+  }
+
+  offsets_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + per_particle_[i].size();
+  partners_.resize(offsets_[n]);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::copy(per_particle_[i].begin(), per_particle_[i].end(), partners_.begin() + offsets_[i]);
+  }
+  skin_m_ = skin_m;
+  ++builds_;
+}
+
+bool NeighborList::needs_rebuild(const ParticleState& p, const Spherocylinder& shape) const {
+  const std::size_t n = p.size();
+  if (offsets_.size() != n + 1) return true;
+  const double half = 0.5 * shape.shaft_length_m;
+  const double limit_sq = 0.25 * skin_m_ * skin_m_;
+  int moved = 0;
+#pragma omp parallel for reduction(| : moved)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 u = p.axis(i);
+    const Vec3 a = p.position[i] - half * u;
+    const Vec3 b = p.position[i] + half * u;
+    moved |= ((a - end_a_at_build_[i]).squaredNorm() > limit_sq ||
+              (b - end_b_at_build_[i]).squaredNorm() > limit_sq);
+  }
+  return moved != 0;
+}
+
+}  // namespace fluidbed
