@@ -50,20 +50,22 @@ void DemSolver::update_neighbors(ParticleState& p) {
   if (!neighbors_.needs_rebuild(p, settings_.shape)) return;
   // Carry each surviving pair's tangential spring over to the new list: both lists are sorted by
   // partner within each particle, so a merge finds them.
-  const NeighborList old_list = neighbors_;
-  const std::vector<Vec3> old_spring = pair_spring_;
+  const bool had_list = neighbors_.offsets().size() == p.size() + 1;
+  previous_offsets_ = neighbors_.offsets();
+  previous_partners_ = neighbors_.partners();
+  previous_spring_.swap(pair_spring_);
   neighbors_.build(p, settings_.shape, settings_.box_m, settings_.skin_m);
   const std::size_t n = p.size();
   pair_spring_.assign(neighbors_.pair_count(), Vec3::Zero());
-  if (old_list.offsets().size() == n + 1) {
-    const auto& old_partners = old_list.partners();
+  if (had_list) {
     const auto& new_partners = neighbors_.partners();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
-      std::size_t a = old_list.begin(i), a_end = old_list.begin(i + 1);
+      std::size_t a = previous_offsets_[i];
+      const std::size_t a_end = previous_offsets_[i + 1];
       for (std::size_t b = neighbors_.begin(i); b < neighbors_.begin(i + 1); ++b) {
-        while (a < a_end && old_partners[a] < new_partners[b]) ++a;
-        if (a < a_end && old_partners[a] == new_partners[b]) pair_spring_[b] = old_spring[a];
+        while (a < a_end && previous_partners_[a] < new_partners[b]) ++a;
+        if (a < a_end && previous_partners_[a] == new_partners[b]) pair_spring_[b] = previous_spring_[a];
       }
     }
   }
@@ -91,14 +93,14 @@ void DemSolver::compute_forces(ParticleState& p) {
   contact_velocity_.resize(n);
   contact_angular_velocity_.resize(n);
   const double half_dt_over_m = 0.5 * dt / shape.mass();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
     contact_velocity_[i] = p.velocity[i] + half_dt_over_m * p.force[i];
     contact_angular_velocity_[i] =
         angular_velocity(p.angular_momentum[i] + 0.5 * dt * p.torque[i], p.axis(i), shape);
   }
 
-#pragma omp parallel for schedule(dynamic, 64) reduction(max : max_overlap) reduction(+ : contacts)
+#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMinParticles) reduction(max : max_overlap) reduction(+ : contacts)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& xi = p.position[i];
     const Vec3 ui = p.axis(i);
@@ -141,7 +143,7 @@ void DemSolver::compute_forces(ParticleState& p) {
     }
   }
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
     p.force[i] = weight + external_force_[i];
     p.torque[i].setZero();
@@ -174,7 +176,7 @@ void DemSolver::add_wall_forces(ParticleState& p) {
   double max_overlap = stats_.max_overlap_m;
   std::size_t contacts = 0;
 
-#pragma omp parallel for schedule(static) reduction(max : max_overlap) reduction(+ : contacts)
+#pragma omp parallel for schedule(static) if (n > kParallelMinParticles) reduction(max : max_overlap) reduction(+ : contacts)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& x = p.position[i];
     const Vec3 u = p.axis(i);

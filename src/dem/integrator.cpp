@@ -8,7 +8,7 @@ void half_kick(ParticleState& p, const Spherocylinder& shape, double dt_s) {
   const double h_over_m = 0.5 * dt_s / shape.mass();
   const double h = 0.5 * dt_s;
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += h_over_m * p.force[i];
     p.angular_momentum[i] += h * p.torque[i];
@@ -29,7 +29,7 @@ Quat free_rotation(const Quat& q, const Vec3& angular_momentum, const Spherocyli
 
 void drift_and_rotate(ParticleState& p, const Spherocylinder& shape, double dt_s) {
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
     p.position[i] += dt_s * p.velocity[i];
     p.orientation[i] = free_rotation(p.orientation[i], p.angular_momentum[i], shape, dt_s);

@@ -44,7 +44,7 @@ void NeighborList::build(const ParticleState& p, const Spherocylinder& shape, co
   per_particle_.resize(n);
   const double range_sq = list_range * list_range;
 
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& xi = p.position[i];
     const Vec3 ui = p.axis(i);
@@ -93,7 +93,7 @@ bool NeighborList::needs_rebuild(const ParticleState& p, const Spherocylinder& s
   const double half = 0.5 * shape.shaft_length_m;
   const double limit_sq = 0.25 * skin_m_ * skin_m_;
   int moved = 0;
-#pragma omp parallel for reduction(| : moved)
+#pragma omp parallel for if (n > kParallelMinParticles) reduction(| : moved)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 u = p.axis(i);
     const Vec3 a = p.position[i] - half * u;

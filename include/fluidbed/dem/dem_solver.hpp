@@ -67,6 +67,10 @@ class DemSolver {
   std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
   std::vector<unsigned char> pair_touching_;
   std::vector<Vec3> contact_velocity_, contact_angular_velocity_;
+  // The list before the last rebuild, kept to carry springs over (buffers reused between builds).
+  std::vector<std::size_t> previous_offsets_;
+  std::vector<int> previous_partners_;
+  std::vector<Vec3> previous_spring_;
   ContactStats stats_;
 };
 

@@ -43,3 +43,8 @@ double rotational_kinetic_energy(const ParticleState& p, const Spherocylinder& s
 Quat orientation_from_axis(const Vec3& axis);
 
 }  // namespace fluidbed
+
+namespace fluidbed {
+// Below this many particles a step is a few microseconds and OpenMP's fork/join would dominate.
+inline constexpr std::size_t kParallelMinParticles = 512;
+}  // namespace fluidbed
