@@ -64,7 +64,7 @@ TEST(DemCollision, HeadOnParticlePairReturnsConfiguredRestitution) {
                                    {Vec3(0.05 + reach + 1e-4, 0.05, 0.05), c.axis}});
       p.velocity[0] = Vec3(0.5, 0, 0);
       p.velocity[1] = Vec3(-0.5, 0, 0);
-      DemSolver dem(s, p.size());
+      DemSolver dem(s);
       dem.initialize(p);
       run_through_contact(dem, p);
       const double restitution = (p.velocity[1].x() - p.velocity[0].x()) / 1.0;
@@ -87,7 +87,7 @@ TEST(DemCollision, HeadOnWallImpactReturnsConfiguredRestitution) {
       s.dt_s = dt;
       ParticleState p = particles({{Vec3(0.05, 0.05, shape.bounding_radius() + 1e-4), Vec3::UnitZ()}});
       p.velocity[0] = Vec3(0, 0, -1.0);
-      DemSolver dem(s, p.size());
+      DemSolver dem(s);
       dem.initialize(p);
       run_through_contact(dem, p);
       EXPECT_NEAR(p.velocity[0].z() / e_n, 1.0, 0.01) << "L=" << shape.shaft_length_m << " e_n=" << e_n;
@@ -109,7 +109,7 @@ ObliqueResult oblique_wall_impact(const Spherocylinder& shape, double vt, double
   s.contact.mu_wall = mu;
   ParticleState p = particles({{Vec3(0.05, 0.05, shape.bounding_radius() + 1e-5), Vec3::UnitZ()}});
   p.velocity[0] = Vec3(vt, 0, -vn);
-  DemSolver dem(s, p.size());
+  DemSolver dem(s);
   dem.initialize(p);
   ObliqueResult r;
   auto contact_point_velocity = [&]() {

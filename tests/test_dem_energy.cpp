@@ -41,7 +41,7 @@ TEST(DemEnergy, ElasticFrictionlessBoxConservesEnergy) {
         p.angular_momentum[i] = angular_momentum_from_velocity(
             50.0 * Vec3(normal(rng), normal(rng), normal(rng)), p.axis(i), shape);
       }
-  DemSolver dem(s, p.size());
+  DemSolver dem(s);
   dem.initialize(p);
   ASSERT_EQ(dem.contact_stats().particle_contacts, 0u) << "start without overlaps";
   auto total_energy = [&]() {

@@ -20,7 +20,7 @@ TEST(DemRotation, TorqueFreeTopConservesEnergyAndAngularMomentumAndPrecessesAtTh
   // omega of 300 rad/s mostly across the axis, some along it: a tumbling, spinning rod.
   const Vec3 omega0 = Vec3(40, -280, 90);
   p.angular_momentum[0] = angular_momentum_from_velocity(omega0, p.axis(0), shape);
-  DemSolver dem(s, 1);
+  DemSolver dem(s);
   dem.initialize(p);
 
   const Vec3 L0 = p.angular_momentum[0];

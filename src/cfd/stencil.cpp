@@ -212,6 +212,7 @@ SolveStats ZLineCg::solve(const Stencil7& a, std::vector<double>& x, double tole
           }
         }
         team.sum(s1);
+        if (!(s1[0] > 0.0) || !std::isfinite(s1[0])) break;  // matrix not SPD (or NaN): not converged
         const double alpha = rz / s1[0];
         double s2[2] = {0.0, 0.0};  // r.r, r.z
 #pragma omp for schedule(static) nowait
@@ -323,6 +324,7 @@ SolveStats JacobiBicgstab::solve(const Stencil7& a, std::vector<double>& x, doub
         }
       }
       team.sum(s1);
+      if (!(std::abs(s1[0]) > 0.0) || !std::isfinite(s1[0])) break;  // breakdown: not converged
       alpha = rho / s1[0];
       double s2[1] = {0.0};
 #pragma omp for schedule(static) nowait

@@ -19,13 +19,12 @@ DemSettings DemSettings::from_config(const Config& config) {
   return s;
 }
 
-DemSolver::DemSolver(const DemSettings& settings, std::size_t particle_count)
-    : settings_(settings),
-      law_(make_contact_law(settings.contact, settings.shape.mass())),
-      wall_spring_(particle_count * kWallSlotsPerParticle, Vec3::Zero()),
-      external_force_(particle_count, Vec3::Zero()) {}
+DemSolver::DemSolver(const DemSettings& settings)
+    : settings_(settings), law_(make_contact_law(settings.contact, settings.shape.mass())) {}
 
 void DemSolver::initialize(ParticleState& p) {
+  wall_spring_.assign(p.size() * kWallSlotsPerParticle, Vec3::Zero());
+  external_force_.resize(p.size(), Vec3::Zero());
   neighbors_ = NeighborList();
   pair_spring_.clear();
   update_neighbors(p);

@@ -35,9 +35,10 @@ class DemSolver {
   static constexpr int kWalls = 6;
   static constexpr int kWallSlotsPerParticle = 2 * kWalls;  // each shaft end against each wall
 
-  DemSolver(const DemSettings& settings, std::size_t particle_count);
+  explicit DemSolver(const DemSettings& settings);
 
-  // Forces at the current state, needed once before the first step.
+  // Sizes the per-particle buffers, drops all contact history and computes the forces at the
+  // current state: needed once before the first step, and whenever particles are replaced.
   void initialize(ParticleState& p);
   void step(ParticleState& p);
 

@@ -1,0 +1,51 @@
+#pragma once
+// A run from its config to its output folder: prepare the initial state, then the time loop.
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <stdexcept>
+
+#include "fluidbed/analysis/bed_metrics.hpp"
+#include "fluidbed/config.hpp"
+#include "fluidbed/dem/dem_solver.hpp"
+#include "fluidbed/dem/particle_state.hpp"
+
+namespace fluidbed {
+
+// A problem of the run itself (not of the config): did not settle, bad initial state, I/O.
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RunOptions {
+  std::optional<std::filesystem::path> output_dir;  // overrides output.dir
+  std::ostream* log = nullptr;                      // progress and reports; nullptr: silent
+  bool terminal = false;                            // redraw progress in place
+};
+
+struct SettleReport {
+  bool performed = false;
+  double time_s = 0.0;  // simulated settling time
+  std::int64_t steps = 0;
+  double wall_time_s = 0.0;
+};
+
+struct RunSummary {
+  std::filesystem::path output_dir;
+  SettleReport settle;
+  std::int64_t steps = 0;  // of the run proper, after any settling
+  double simulated_time_s = 0.0;
+  double wall_time_s = 0.0;       // of the run proper
+  double max_overlap_m = 0.0;     // deepest overlap at the end
+  std::size_t neighbor_builds = 0;
+  BedMetrics bed;                 // at the end
+};
+
+// Particles of the config's initial state; generated beds are inserted and settled (using dem).
+ParticleState prepare_initial_state(const Config& config, DemSolver& dem, SettleReport& report, std::ostream* log,
+                                    bool terminal);
+RunSummary run_simulation(const Config& config, const RunOptions& options);
+
+}  // namespace fluidbed

@@ -1,0 +1,665 @@
+#include "fluidbed/cfd/gas_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace fluidbed {
+
+namespace {
+
+// Faces of component c span n + e_c in each direction.
+struct FaceDims {
+  int m[3];
+  std::size_t stride[3];
+  FaceDims(const MacGrid& g, int c) {
+    m[0] = g.nx + (c == 0 ? 1 : 0);
+    m[1] = g.ny + (c == 1 ? 1 : 0);
+    m[2] = g.nz + (c == 2 ? 1 : 0);
+    stride[0] = 1;
+    stride[1] = static_cast<std::size_t>(m[0]);
+    stride[2] = static_cast<std::size_t>(m[0]) * static_cast<std::size_t>(m[1]);
+  }
+  std::size_t index(int i, int j, int k) const {
+    return static_cast<std::size_t>(i) + stride[1] * static_cast<std::size_t>(j) + stride[2] * static_cast<std::size_t>(k);
+  }
+  std::size_t count() const { return stride[2] * static_cast<std::size_t>(m[2]); }
+};
+
+// Walls (x and y boundary faces) and the inlet carry a prescribed normal velocity; the outlet
+// face (z = Lz) is an unknown like an interior face.
+inline bool fixed_face(const MacGrid& g, int c, const int idx[3]) {
+  if (c == 0) return idx[0] == 0 || idx[0] == g.nx;
+  if (c == 1) return idx[1] == 0 || idx[1] == g.ny;
+  return idx[2] == 0;
+}
+
+void check_size(const std::vector<double>& v, std::size_t n, const char* what) {
+  if (v.size() != n) {
+    throw std::invalid_argument(std::string("GasSolver: ") + what + " has " + std::to_string(v.size()) +
+                                " values, expected one per cell (" + std::to_string(n) + ")");
+  }
+}
+
+}  // namespace
+
+GasSolver::GasSolver(const GasConfig& config, const Vec3& box_m, const Vec3& gravity_m_s2)
+    : config_(config), grid_(config.cells[0], config.cells[1], config.cells[2], box_m), gravity_(gravity_m_s2) {
+  const std::size_t n = grid_.cell_count();
+  eps_.assign(n, 1.0);
+  p_.assign(n, 0.0);
+  p_prev_.assign(n, 0.0);
+  beta_particles_.assign(n, 0.0);
+  beta_total_.assign(n, 0.0);
+  zone_linear_.assign(n, 0.0);
+  zone_quadratic_.assign(n, 0.0);
+  in_zone_.assign(n, 0);
+  beta_vp_.resize(n);
+  source_.resize(n);
+  for (int c = 0; c < 3; ++c) {
+    const FaceDims f(grid_, c);
+    vel(c).assign(f.count(), 0.0);
+    for (auto* a : {&vel_old_[c], &eps_face_[c], &eps_face_old_[c], &rhs0_[c], &hbya_[c], &dcoef_[c], &work_[c]}) {
+      a->assign(f.count(), 0.0);
+    }
+    mom_[c].resize(f.m[0], f.m[1], f.m[2]);
+  }
+  pres_.resize(grid_.nx, grid_.ny, grid_.nz);
+
+  if (config_.porous_zone.enabled) {
+    const PorousZoneConfig& z = config_.porous_zone;
+    for (int k = 0; k < grid_.nz; ++k)
+      for (int j = 0; j < grid_.ny; ++j)
+        for (int i = 0; i < grid_.nx; ++i) {
+          const Vec3 x = grid_.cell_centre(i, j, k);
+          if ((x.array() >= z.min_m.array()).all() && (x.array() <= z.max_m.array()).all()) {
+            const std::size_t c = grid_.cell(i, j, k);
+            in_zone_[c] = 1;
+            zone_linear_[c] = z.linear_coefficient_kg_m3_s;
+            zone_quadratic_[c] = z.quadratic_coefficient_kg_m4;
+          }
+        }
+  }
+  apply_porous_zone();
+  eps_old_ = eps_;
+
+  // Start from rest relative to the inlet: plug flow U/eps_f and the gas's hydrostatic pressure,
+  // which is what the first pressure solve would otherwise have to find from zero.
+  const double rho = config_.density_kg_m3;
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i) {
+        p_[grid_.cell(i, j, k)] = config_.outlet_pressure_pa + rho * gravity_.z() * ((k + 0.5) * grid_.dz_m - grid_.lz_m);
+      }
+  prepare_faces(false);
+  for (std::size_t f = 0; f < w_.size(); ++f) w_[f] = config_.inlet_velocity_m_s / eps_face_[2][f];
+}
+
+void GasSolver::apply_porous_zone() {
+  const double eps_zone = config_.porous_zone.void_fraction;
+  for (std::size_t c = 0; c < eps_.size(); ++c)
+    if (in_zone_[c]) eps_[c] = eps_zone;
+}
+
+void GasSolver::set_void_fraction(const std::vector<double>& eps) {
+  check_size(eps, eps_.size(), "void fraction");
+  int clamped = 0;
+  for (std::size_t c = 0; c < eps.size(); ++c) {
+    const double e = eps[c];
+    if (!(e <= 1.0 + 1e-12) || !std::isfinite(e)) {
+      throw std::invalid_argument("GasSolver: void fraction " + std::to_string(e) + " in cell " + std::to_string(c) +
+                                  " is not in (0, 1]");
+    }
+    if (e < config_.eps_min) {
+      eps_[c] = config_.eps_min;
+      ++clamped;
+    } else {
+      eps_[c] = std::min(e, 1.0);
+    }
+  }
+  apply_porous_zone();
+  clamped_cells_ = clamped;
+}
+
+void GasSolver::set_particle_coupling(const std::vector<double>& beta, const CellVectorField& vp,
+                                      const CellVectorField& source) {
+  const std::size_t n = eps_.size();
+  check_size(beta, n, "beta");
+  check_size(vp.x, n, "particle velocity x");
+  check_size(vp.y, n, "particle velocity y");
+  check_size(vp.z, n, "particle velocity z");
+  check_size(source.x, n, "source x");
+  check_size(source.y, n, "source y");
+  check_size(source.z, n, "source z");
+  for (std::size_t c = 0; c < n; ++c) {
+    if (!(beta[c] >= 0.0) || !std::isfinite(beta[c])) {
+      throw std::invalid_argument("GasSolver: beta " + std::to_string(beta[c]) + " in cell " + std::to_string(c) +
+                                  " must be finite and >= 0");
+    }
+    beta_particles_[c] = beta[c];
+    beta_vp_.x[c] = beta[c] * vp.x[c];
+    beta_vp_.y[c] = beta[c] * vp.y[c];
+    beta_vp_.z[c] = beta[c] * vp.z[c];
+    source_.x[c] = source.x[c];
+    source_.y[c] = source.y[c];
+    source_.z[c] = source.z[c];
+  }
+}
+
+void GasSolver::clear_particle_coupling() {
+  std::fill(beta_particles_.begin(), beta_particles_.end(), 0.0);
+  for (CellVectorField* f : {&beta_vp_, &source_}) {
+    std::fill(f->x.begin(), f->x.end(), 0.0);
+    std::fill(f->y.begin(), f->y.end(), 0.0);
+    std::fill(f->z.begin(), f->z.end(), 0.0);
+  }
+}
+
+void GasSolver::set_velocity(const std::vector<double>& u, const std::vector<double>& v, const std::vector<double>& w) {
+  if (u.size() != u_.size() || v.size() != v_.size() || w.size() != w_.size()) {
+    throw std::invalid_argument("GasSolver::set_velocity: face arrays of the wrong size");
+  }
+  u_ = u;
+  v_ = v;
+  w_ = w;
+  for (int j = 0; j < grid_.ny; ++j)
+    for (int i = 0; i < grid_.nx; ++i) {
+      const std::size_t f = grid_.zface(i, j, 0);
+      w_[f] = config_.inlet_velocity_m_s / eps_face_[2][f];
+    }
+}
+
+// eps_f on the faces: mean of the adjacent cells (the one cell on a boundary face). The quadratic
+// porous sink is linearised here with the cell speed of the start of the step.
+void GasSolver::prepare_faces(bool steady) {
+  const MacGrid& g = grid_;
+  const int n[3] = {g.nx, g.ny, g.nz};
+  for (int c = 0; c < 3; ++c) {
+    const FaceDims f(g, c);
+    std::vector<double>& ef = eps_face_[c];
+    std::vector<double>& efo = eps_face_old_[c];
+    const std::vector<double>& eo = steady ? eps_ : eps_old_;
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < f.m[2]; ++k)
+      for (int j = 0; j < f.m[1]; ++j)
+        for (int i = 0; i < f.m[0]; ++i) {
+          int idx[3] = {i, j, k};
+          const bool has_low = idx[c] > 0, has_high = idx[c] < n[c];
+          int lo[3] = {i, j, k};
+          lo[c] -= 1;
+          const std::size_t F = f.index(i, j, k);
+          if (has_low && has_high) {
+            const std::size_t cl = g.cell(lo[0], lo[1], lo[2]), ch = g.cell(i, j, k);
+            ef[F] = 0.5 * (eps_[cl] + eps_[ch]);
+            efo[F] = 0.5 * (eo[cl] + eo[ch]);
+          } else {
+            const std::size_t cc = has_low ? g.cell(lo[0], lo[1], lo[2]) : g.cell(i, j, k);
+            ef[F] = eps_[cc];
+            efo[F] = eo[cc];
+          }
+        }
+  }
+  const bool quadratic = config_.porous_zone.enabled && config_.porous_zone.quadratic_coefficient_kg_m4 > 0.0;
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t c = g.cell(i, j, k);
+        double b = beta_particles_[c] + zone_linear_[c];
+        if (quadratic && zone_quadratic_[c] > 0.0) b += zone_quadratic_[c] * cell_velocity(i, j, k).norm();
+        beta_total_[c] = b;
+      }
+}
+
+// Momentum of component c on its faces, per unit volume, upwind convection with the fluxes of the
+// start of the step, central diffusion, drag on the diagonal. The equation is the model A form
+// with the discrete continuity subtracted, so a_P = sum a_nb + rho eps_old/dt + beta (+ walls),
+// an M-matrix whatever the fluxes are.
+void GasSolver::assemble_momentum(double dt, bool steady, double alpha) {
+  const MacGrid& g = grid_;
+  const double rho = config_.density_kg_m3, mu = config_.viscosity_pa_s;
+  const double h[3] = {g.dx_m, g.dy_m, g.dz_m};
+  const int n[3] = {g.nx, g.ny, g.nz};
+  const bool no_slip = config_.side_walls == SideWalls::no_slip;
+  const double inv_dt = steady ? 0.0 : 1.0 / dt;
+  const FaceDims fd[3] = {FaceDims(g, 0), FaceDims(g, 1), FaceDims(g, 2)};
+  for (int c = 0; c < 3; ++c) std::copy(vel(c).begin(), vel(c).end(), vel_old_[c].begin());
+  const double* cell_bvp[3] = {beta_vp_.x.data(), beta_vp_.y.data(), beta_vp_.z.data()};
+  const double* cell_src[3] = {source_.x.data(), source_.y.data(), source_.z.data()};
+
+  for (int c = 0; c < 3; ++c) {
+    Stencil7& A = mom_[c];
+    const FaceDims& f = fd[c];
+    const std::vector<double>& uc = vel_old_[c];
+    const std::vector<double>& ef = eps_face_[c];
+    const std::vector<double>& efo = eps_face_old_[c];
+    std::vector<double>& rhs = rhs0_[c];
+    std::vector<double>& dco = dcoef_[c];
+    double* coef[6] = {A.aw.data(), A.ae.data(), A.as.data(), A.an.data(), A.ab.data(), A.at.data()};
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < f.m[2]; ++k)
+      for (int j = 0; j < f.m[1]; ++j)
+        for (int i = 0; i < f.m[0]; ++i) {
+          const int idx[3] = {i, j, k};
+          const std::size_t F = f.index(i, j, k);
+          for (int s = 0; s < 6; ++s) coef[s][F] = 0.0;
+          if (fixed_face(g, c, idx)) {
+            A.ap[F] = 1.0;
+            rhs[F] = (c == 2) ? config_.inlet_velocity_m_s / ef[F] : 0.0;
+            A.b[F] = rhs[F];
+            dco[F] = 0.0;
+            continue;
+          }
+          int lo[3] = {i, j, k};
+          lo[c] -= 1;
+          const bool has_high = idx[c] < n[c];  // false only on the outlet face
+          const std::size_t cl = g.cell(lo[0], lo[1], lo[2]);
+          const std::size_t ch = has_high ? g.cell(i, j, k) : cl;
+          double sum_nb = 0.0, boundary = 0.0;
+          for (int d = 0; d < 3; ++d) {
+            const double ih = 1.0 / h[d], ih2 = ih * ih;
+            double phi_lo, phi_hi, eps_lo, eps_hi;
+            bool nb_lo, nb_hi;
+            if (d == c) {
+              // Control-volume faces at the centres of the two cells: mean of the face fluxes.
+              const double* phic = vel_old_[c].data();
+              const double* eoc = efo.data();
+              phi_lo = 0.5 * (eoc[F - f.stride[c]] * phic[F - f.stride[c]] + eoc[F] * phic[F]);
+              eps_lo = eps_[cl];
+              nb_lo = true;
+              if (has_high) {
+                phi_hi = 0.5 * (eoc[F] * phic[F] + eoc[F + f.stride[c]] * phic[F + f.stride[c]]);
+                eps_hi = eps_[ch];
+                nb_hi = true;
+              } else {
+                phi_hi = eoc[F] * phic[F];
+                eps_hi = eps_[cl];
+                nb_hi = false;
+              }
+            } else {
+              // Control-volume faces on the cell edges: mean flux of component d over the cells
+              // on either side of the face.
+              const FaceDims& fdd = fd[d];
+              const double* phid = vel_old_[d].data();
+              const double* eod = eps_face_old_[d].data();
+              const std::size_t dl = fdd.index(lo[0], lo[1], lo[2]);
+              const std::size_t dh = has_high ? fdd.index(i, j, k) : dl;
+              const std::size_t sd = fdd.stride[d];
+              phi_lo = 0.5 * (eod[dl] * phid[dl] + eod[dh] * phid[dh]);
+              phi_hi = 0.5 * (eod[dl + sd] * phid[dl + sd] + eod[dh + sd] * phid[dh + sd]);
+              nb_lo = idx[d] > 0;
+              nb_hi = idx[d] < f.m[d] - 1;
+              eps_lo = nb_lo ? 0.5 * (ef[F] + ef[F - f.stride[d]]) : ef[F];
+              eps_hi = nb_hi ? 0.5 * (ef[F] + ef[F + f.stride[d]]) : ef[F];
+            }
+            if (nb_lo) {
+              const double a = eps_lo * mu * ih2 + rho * std::max(phi_lo, 0.0) * ih;
+              coef[2 * d][F] = a;
+              sum_nb += a;
+            } else if (d < 2) {
+              if (no_slip) boundary += 2.0 * ef[F] * mu * ih2;
+            } else {
+              // Bottom (inlet) for a tangential component: v = 0 there, and the inflow brings
+              // no tangential momentum.
+              boundary += 2.0 * ef[F] * mu * ih2 + rho * std::max(phi_lo, 0.0) * ih;
+            }
+            if (nb_hi) {
+              const double a = eps_hi * mu * ih2 + rho * std::max(-phi_hi, 0.0) * ih;
+              coef[2 * d + 1][F] = a;
+              sum_nb += a;
+            } else if (d < 2) {
+              if (no_slip) boundary += 2.0 * ef[F] * mu * ih2;
+            }
+            // Top (outlet): zero gradient, nothing to add.
+          }
+          const double beta = 0.5 * (beta_total_[cl] + beta_total_[ch]);
+          double ap = sum_nb + boundary + beta + rho * efo[F] * inv_dt;
+          double b = 0.5 * (cell_bvp[c][cl] + cell_bvp[c][ch]) + 0.5 * (cell_src[c][cl] + cell_src[c][ch]) +
+                     ef[F] * rho * gravity_[c] + rho * efo[F] * uc[F] * inv_dt;
+          if (alpha < 1.0) {
+            ap /= alpha;
+            b += (1.0 - alpha) * ap * uc[F];
+          }
+          A.ap[F] = ap;
+          rhs[F] = b;
+          A.b[F] = b;
+          dco[F] = ef[F] / ap;
+        }
+  }
+}
+
+double GasSolver::face_gradient(int c, int i, int j, int k, const std::vector<double>& p) const {
+  const MacGrid& g = grid_;
+  const int idx[3] = {i, j, k};
+  if (fixed_face(g, c, idx)) return 0.0;
+  const int n[3] = {g.nx, g.ny, g.nz};
+  const double h[3] = {g.dx_m, g.dy_m, g.dz_m};
+  int lo[3] = {i, j, k};
+  lo[c] -= 1;
+  const double pl = p[g.cell(lo[0], lo[1], lo[2])];
+  if (idx[c] < n[c]) return (p[g.cell(i, j, k)] - pl) / h[c];
+  return (config_.outlet_pressure_pa - pl) / (0.5 * h[c]);  // outlet face, p fixed at z = Lz
+}
+
+void GasSolver::add_pressure_gradient_to_rhs(int c) {
+  const FaceDims f(grid_, c);
+  Stencil7& A = mom_[c];
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < f.m[2]; ++k)
+    for (int j = 0; j < f.m[1]; ++j)
+      for (int i = 0; i < f.m[0]; ++i) {
+        const std::size_t F = f.index(i, j, k);
+        A.b[F] = rhs0_[c][F] - eps_face_[c][F] * face_gradient(c, i, j, k, p_);
+      }
+}
+
+void GasSolver::solve_momentum(GasStepDiagnostics& d) {
+  for (int c = 0; c < 3; ++c) {
+    add_pressure_gradient_to_rhs(c);
+    const SolveStats s = momentum_solver_.solve(mom_[c], vel(c), config_.momentum_solver.tolerance,
+                                                config_.momentum_solver.max_iterations);
+    d.momentum_iterations += s.iterations;
+    if (!s.converged) {
+      std::ostringstream os;
+      os << "gas: momentum solver (component " << "xyz"[c] << ") did not converge at step " << steps_ + 1 << ": residual "
+         << s.residual << " > tolerance " << config_.momentum_solver.tolerance << " after " << s.iterations
+         << " iterations";
+      throw GasSolverError(os.str());
+    }
+  }
+}
+
+// H(v)/a_P = v + (b - A v)/a_P: the momentum balance without the pressure gradient, solved for the
+// face's own velocity with the neighbours at their current values.
+void GasSolver::compute_hbya(int c) {
+  Stencil7& A = mom_[c];
+  const std::vector<double>& uc = vel(c);
+  std::vector<double>& av = work_[c];
+  A.apply(uc.data(), av.data());
+  std::vector<double>& h = hbya_[c];
+  const std::size_t n = h.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t F = 0; F < n; ++F) h[F] = uc[F] + (rhs0_[c][F] - av[F]) / A.ap[F];
+}
+
+// -div(eps_f^2/a_P grad p) = -div(eps_f HbyA) - d eps/dt  on the cells; the coefficients are
+// eps_face * (eps_face / a_P) / h^2, zero through walls and inlet, Dirichlet at the outlet.
+void GasSolver::assemble_pressure_matrix() {
+  const MacGrid& g = grid_;
+  const double ihx2 = 1.0 / (g.dx_m * g.dx_m), ihy2 = 1.0 / (g.dy_m * g.dy_m), ihz2 = 1.0 / (g.dz_m * g.dz_m);
+  const FaceDims fx(g, 0), fy(g, 1), fz(g, 2);
+  Stencil7& P = pres_;
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t c = g.cell(i, j, k);
+        const std::size_t xl = fx.index(i, j, k), yl = fy.index(i, j, k), zl = fz.index(i, j, k);
+        const std::size_t xh = xl + 1, yh = yl + fy.stride[1], zh = zl + fz.stride[2];
+        const double aw = eps_face_[0][xl] * dcoef_[0][xl] * ihx2;
+        const double ae = eps_face_[0][xh] * dcoef_[0][xh] * ihx2;
+        const double as = eps_face_[1][yl] * dcoef_[1][yl] * ihy2;
+        const double an = eps_face_[1][yh] * dcoef_[1][yh] * ihy2;
+        const double ab = eps_face_[2][zl] * dcoef_[2][zl] * ihz2;
+        double at = eps_face_[2][zh] * dcoef_[2][zh] * ihz2;
+        double out = 0.0;
+        if (k + 1 == g.nz) {
+          out = 2.0 * at;  // half a cell to the outlet face
+          at = 0.0;
+        }
+        P.aw[c] = aw;
+        P.ae[c] = ae;
+        P.as[c] = as;
+        P.an[c] = an;
+        P.ab[c] = ab;
+        P.at[c] = at;
+        P.ap[c] = aw + ae + as + an + ab + at + out;
+      }
+  pressure_cg_.factorize(P);
+}
+
+void GasSolver::assemble_pressure_rhs(double dt, bool steady) {
+  const MacGrid& g = grid_;
+  const double ihx = 1.0 / g.dx_m, ihy = 1.0 / g.dy_m, ihz = 1.0 / g.dz_m;
+  const double inv_dt = steady ? 0.0 : 1.0 / dt;
+  const double p_out = config_.outlet_pressure_pa;
+  const FaceDims fx(g, 0), fy(g, 1), fz(g, 2);
+  Stencil7& P = pres_;
+  const double *ex = eps_face_[0].data(), *ey = eps_face_[1].data(), *ez = eps_face_[2].data();
+  const double *hx = hbya_[0].data(), *hy = hbya_[1].data(), *hz = hbya_[2].data();
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t c = g.cell(i, j, k);
+        const std::size_t xl = fx.index(i, j, k), yl = fy.index(i, j, k), zl = fz.index(i, j, k);
+        const std::size_t xh = xl + 1, yh = yl + fy.stride[1], zh = zl + fz.stride[2];
+        const double div = (ex[xh] * hx[xh] - ex[xl] * hx[xl]) * ihx + (ey[yh] * hy[yh] - ey[yl] * hy[yl]) * ihy +
+                           (ez[zh] * hz[zh] - ez[zl] * hz[zl]) * ihz;
+        double b = -(div + (eps_[c] - eps_old_[c]) * inv_dt);
+        if (k + 1 == g.nz) b += 2.0 * ez[zh] * dcoef_[2][zh] * ihz * ihz * p_out;
+        P.b[c] = b;
+      }
+}
+
+void GasSolver::solve_pressure(GasStepDiagnostics& d, const char* stage) {
+  const SolveStats s = pressure_cg_.solve(pres_, p_, config_.pressure_solver.tolerance, config_.pressure_solver.max_iterations);
+  d.pressure_solves += 1;
+  d.pressure_iterations += s.iterations;
+  d.max_pressure_iterations = std::max(d.max_pressure_iterations, s.iterations);
+  d.pressure_residual = s.residual;
+  if (!s.converged) {
+    std::ostringstream os;
+    os << "gas: pressure solver did not converge at step " << steps_ + 1 << " (" << stage << "): residual " << s.residual
+       << " > tolerance " << config_.pressure_solver.tolerance << " after " << s.iterations << " iterations";
+    throw GasSolverError(os.str());
+  }
+}
+
+void GasSolver::correct_velocities(const std::vector<double>& p) {
+  for (int c = 0; c < 3; ++c) {
+    const FaceDims f(grid_, c);
+    std::vector<double>& uc = vel(c);
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < f.m[2]; ++k)
+      for (int j = 0; j < f.m[1]; ++j)
+        for (int i = 0; i < f.m[0]; ++i) {
+          const std::size_t F = f.index(i, j, k);
+          uc[F] = hbya_[c][F] - dcoef_[c][F] * face_gradient(c, i, j, k, p);
+        }
+  }
+}
+
+void GasSolver::finish_diagnostics(double dt, bool steady, GasStepDiagnostics& d) const {
+  const MacGrid& g = grid_;
+  const double ihx = 1.0 / g.dx_m, ihy = 1.0 / g.dy_m, ihz = 1.0 / g.dz_m;
+  const double inv_dt = steady ? 0.0 : 1.0 / dt;
+  const double vol = g.cell_volume_m3();
+  const FaceDims fx(g, 0), fy(g, 1), fz(g, 2);
+  double worst = 0.0, total = 0.0, deps_sum = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst) reduction(+ : total, deps_sum)
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t c = g.cell(i, j, k);
+        const std::size_t xl = fx.index(i, j, k), yl = fy.index(i, j, k), zl = fz.index(i, j, k);
+        const std::size_t xh = xl + 1, yh = yl + fy.stride[1], zh = zl + fz.stride[2];
+        const double deps = (eps_[c] - eps_old_[c]) * inv_dt;
+        const double r = vol * ((eps_face_[0][xh] * u_[xh] - eps_face_[0][xl] * u_[xl]) * ihx +
+                                (eps_face_[1][yh] * v_[yh] - eps_face_[1][yl] * v_[yl]) * ihy +
+                                (eps_face_[2][zh] * w_[zh] - eps_face_[2][zl] * w_[zl]) * ihz + deps);
+        worst = std::max(worst, std::abs(r));
+        total += r;
+        deps_sum += vol * std::abs(deps);
+      }
+  const double q_ref = std::max({config_.inlet_velocity_m_s * g.lx_m * g.ly_m, deps_sum, 1e-300});
+  d.mass_imbalance_max = worst / q_ref;
+  d.mass_imbalance_global = total / q_ref;
+
+  double cfl = 0.0;
+  const double h[3] = {g.dx_m, g.dy_m, g.dz_m};
+  for (int c = 0; c < 3; ++c) {
+    double vmax = 0.0;
+    for (const double x : vel(c)) vmax = std::max(vmax, std::abs(x));
+    cfl = std::max(cfl, vmax * dt / h[c]);
+  }
+  d.cfl = steady ? 0.0 : cfl;
+  const double z_low = config_.pressure_drop_heights_m ? (*config_.pressure_drop_heights_m)[0] : 0.5 * g.dz_m;
+  const double z_high = config_.pressure_drop_heights_m ? (*config_.pressure_drop_heights_m)[1] : g.lz_m - 0.5 * g.dz_m;
+  d.pressure_drop_pa = mean_pressure_at(z_low) - mean_pressure_at(z_high);
+  d.clamped_cells = clamped_cells_;
+}
+
+GasStepDiagnostics GasSolver::step(double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("GasSolver::step: dt must be > 0");
+  return config_.algorithm == GasAlgorithm::piso ? step_piso(dt) : step_simple();
+}
+
+// pisoFoam's structure: one momentum matrix per step, then pressure correctors that each
+// re-evaluate H(v) with the latest velocities.
+GasStepDiagnostics GasSolver::step_piso(double dt) {
+  GasStepDiagnostics d;
+  d.outer_iterations = 1;
+  prepare_faces(false);
+  assemble_momentum(dt, false, 1.0);  // UEqn
+  if (config_.momentum_predictor) solve_momentum(d);
+  assemble_pressure_matrix();
+  for (int corr = 0; corr < config_.piso_correctors; ++corr) {  // while (piso.correct())
+    for (int c = 0; c < 3; ++c) compute_hbya(c);
+    assemble_pressure_rhs(dt, false);
+    solve_pressure(d, "PISO corrector");  // pEqn, warm-started from the last pressure
+    correct_velocities(p_);
+  }
+  finish_diagnostics(dt, false, d);
+  eps_old_ = eps_;
+  time_s_ += dt;
+  ++steps_;
+  return d;
+}
+
+// SIMPLE (as simpleFoam): relaxed momentum, pressure from H(v)/a_P, fluxes made conservative with
+// the full new pressure, the pressure itself relaxed for the next iteration.
+GasStepDiagnostics GasSolver::step_simple() {
+  GasStepDiagnostics d;
+  const SimpleConfig& sc = config_.simple;
+  eps_old_ = eps_;
+  prepare_faces(true);
+  bool converged = false;
+  double change = 0.0;
+  for (int it = 1; it <= sc.max_iterations; ++it) {
+    d.outer_iterations = it;
+    assemble_momentum(1.0, true, sc.velocity_relaxation);
+    solve_momentum(d);
+    assemble_pressure_matrix();
+    for (int c = 0; c < 3; ++c) compute_hbya(c);
+    assemble_pressure_rhs(1.0, true);
+    p_prev_ = p_;
+    solve_pressure(d, "SIMPLE");
+    correct_velocities(p_);
+    for (std::size_t c = 0; c < p_.size(); ++c) p_[c] = p_prev_[c] + sc.pressure_relaxation * (p_[c] - p_prev_[c]);
+    double dmax = 0.0, vmax = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const std::vector<double>& a = vel(c);
+      const std::vector<double>& o = vel_old_[c];
+      for (std::size_t F = 0; F < a.size(); ++F) {
+        dmax = std::max(dmax, std::abs(a[F] - o[F]));
+        vmax = std::max(vmax, std::abs(a[F]));
+      }
+    }
+    change = vmax > 0.0 ? dmax / vmax : dmax;
+    if (config_.porous_zone.enabled && config_.porous_zone.quadratic_coefficient_kg_m4 > 0.0) prepare_faces(true);
+    if (change < sc.tolerance) {
+      converged = true;
+      break;
+    }
+  }
+  d.simple_residual = change;
+  if (!converged) {
+    std::ostringstream os;
+    os << "gas: SIMPLE did not converge in " << sc.max_iterations << " iterations: velocity change " << change
+       << " > tolerance " << sc.tolerance;
+    throw GasSolverError(os.str());
+  }
+  finish_diagnostics(1.0, true, d);
+  ++steps_;
+  return d;
+}
+
+Vec3 GasSolver::cell_velocity(int i, int j, int k) const {
+  const MacGrid& g = grid_;
+  return {0.5 * (u_[g.xface(i, j, k)] + u_[g.xface(i + 1, j, k)]), 0.5 * (v_[g.yface(i, j, k)] + v_[g.yface(i, j + 1, k)]),
+          0.5 * (w_[g.zface(i, j, k)] + w_[g.zface(i, j, k + 1)])};
+}
+
+void GasSolver::cell_velocity(CellVectorField& out) const {
+  const MacGrid& g = grid_;
+  if (out.size() != g.cell_count()) out.resize(g.cell_count());
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t c = g.cell(i, j, k);
+        const Vec3 v = cell_velocity(i, j, k);
+        out.x[c] = v.x();
+        out.y[c] = v.y();
+        out.z[c] = v.z();
+      }
+}
+
+void GasSolver::pressure_gradient(CellVectorField& out) const {
+  const MacGrid& g = grid_;
+  if (out.size() != g.cell_count()) out.resize(g.cell_count());
+  const int n[3] = {g.nx, g.ny, g.nz};
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const int idx[3] = {i, j, k};
+        double gr[3];
+        for (int c = 0; c < 3; ++c) {
+          int hi[3] = {i, j, k};
+          hi[c] += 1;
+          // A face carries a gradient unless it is a wall or the inlet; the outlet face does.
+          const bool lo_ok = idx[c] > 0;
+          const bool hi_ok = idx[c] + 1 < n[c] || c == 2;
+          double s = 0.0;
+          int m = 0;
+          if (lo_ok) {
+            s += face_gradient(c, i, j, k, p_);
+            ++m;
+          }
+          if (hi_ok) {
+            s += face_gradient(c, hi[0], hi[1], hi[2], p_);
+            ++m;
+          }
+          gr[c] = m > 0 ? s / m : 0.0;
+        }
+        const std::size_t c = g.cell(i, j, k);
+        out.x[c] = gr[0];
+        out.y[c] = gr[1];
+        out.z[c] = gr[2];
+      }
+}
+
+double GasSolver::mean_pressure_at(double z) const {
+  const MacGrid& g = grid_;
+  auto layer = [&](int k) {
+    double s = 0.0;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) s += p_[g.cell(i, j, k)];
+    return s / (static_cast<double>(g.nx) * g.ny);
+  };
+  const double zc_top = g.lz_m - 0.5 * g.dz_m;
+  if (z >= zc_top) {
+    // Between the last centre and the outlet, where p is fixed.
+    const double t = std::min((z - zc_top) / (0.5 * g.dz_m), 1.0);
+    return (1.0 - t) * layer(g.nz - 1) + t * config_.outlet_pressure_pa;
+  }
+  if (g.nz == 1) return layer(0);
+  const double s = std::max(z / g.dz_m - 0.5, 0.0);
+  const int k0 = std::min(static_cast<int>(s), g.nz - 2);
+  const double t = s - k0;
+  return (1.0 - t) * layer(k0) + t * layer(k0 + 1);
+}
+
+}  // namespace fluidbed

@@ -1,0 +1,212 @@
+#include "fluidbed/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+#include "fluidbed/dem/insertion.hpp"
+#include "fluidbed/io/atomic_file.hpp"
+#include "fluidbed/io/particle_csv.hpp"
+#include "fluidbed/io/progress.hpp"
+#include "fluidbed/io/snapshot.hpp"
+
+namespace fluidbed {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string shape_text(const Spherocylinder& s) {
+  std::ostringstream os;
+  os << "R = " << s.radius_m << " m, L = " << s.shaft_length_m << " m, rho = " << s.density_kg_m3 << " kg/m3";
+  return os.str();
+}
+
+void check_same_shape(const Spherocylinder& file_shape, const Spherocylinder& config_shape, const std::string& file) {
+  auto differs = [](double a, double b) { return std::abs(a - b) > 1e-9 * std::max(std::abs(a), std::abs(b)); };
+  if (differs(file_shape.radius_m, config_shape.radius_m) ||
+      differs(file_shape.shaft_length_m, config_shape.shaft_length_m) ||
+      differs(file_shape.density_kg_m3, config_shape.density_kg_m3)) {
+    throw RunError(file + ": holds particles with " + shape_text(file_shape) + ", but particles.shape/density give " +
+                   shape_text(config_shape));
+  }
+}
+
+// A state read from a file must be physically usable: every shaft end inside the box.
+void check_inside_box(const ParticleState& p, const Spherocylinder& shape, const Vec3& box, const std::string& source) {
+  const double half = 0.5 * shape.shaft_length_m;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 u = p.axis(i);
+    for (const Vec3& end : {Vec3(p.position[i] - half * u), Vec3(p.position[i] + half * u)}) {
+      for (int a = 0; a < 3; ++a) {
+        if (end[a] < 0.0 || end[a] > box[a]) {
+          std::ostringstream os;
+          os << source << ": particle " << p.id[i] << " at (" << p.position[i].transpose()
+             << ") m reaches outside the box [0, " << box.transpose() << "] m";
+          throw RunError(os.str());
+        }
+      }
+    }
+  }
+}
+
+void settle(const Config& config, DemSolver& dem, ParticleState& p, SettleReport& report, std::ostream* log,
+            bool terminal) {
+  const SettleConfig& s = config.initial.settle;
+  const auto start = Clock::now();
+  const double dt = config.dem.dt_s;
+  std::int64_t step = 0;
+  double t = 0.0, energy = 0.0;
+  std::optional<ProgressReporter> progress;
+  if (log) progress.emplace(*log, "settling", 0.0, config.output.progress_interval_s, terminal);
+  dem.initialize(p);
+  // Kinetic energy is checked every 100 steps (1 ms at the paper dt): cheap and fine enough.
+  const std::int64_t check_every = 100;
+  for (;;) {
+    dem.step(p);
+    ++step;
+    t = static_cast<double>(step) * dt;
+    if (step % check_every != 0) continue;
+    energy = translational_kinetic_energy(p, config.shape) + rotational_kinetic_energy(p, config.shape);
+    if (t >= s.min_time_s && energy < s.kinetic_energy_J) break;
+    if (t >= s.max_time_s) {
+      std::ostringstream os;
+      os << "particles.initial.settle: the bed did not settle within max_time = " << s.max_time_s
+         << " s (kinetic energy " << energy << " J, threshold " << s.kinetic_energy_J
+         << " J); raise settle.max_time or settle.kinetic_energy";
+      throw RunError(os.str());
+    }
+    if (progress) {
+      std::ostringstream extra;
+      extra << "kinetic energy " << std::scientific << std::setprecision(2) << energy << " J";
+      progress->update(t, step, extra.str());
+    }
+  }
+  report.performed = true;
+  report.time_s = t;
+  report.steps = step;
+  report.wall_time_s = seconds_since(start);
+  if (progress) {
+    std::ostringstream extra;
+    extra << "settled, kinetic energy " << std::scientific << std::setprecision(2) << energy << " J";
+    progress->finish(t, step, extra.str());
+  }
+  // The settled bed is the run's t = 0: at rest means at rest.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.velocity[i].setZero();
+    p.angular_momentum[i].setZero();
+  }
+}
+
+}  // namespace
+
+ParticleState prepare_initial_state(const Config& config, DemSolver& dem, SettleReport& report, std::ostream* log,
+                                    bool terminal) {
+  ParticleState p;
+  switch (config.initial.kind) {
+    case InitialKind::Generate: {
+      try {
+        p = insert_random_particles(config.initial.generate, config.shape);
+      } catch (const std::runtime_error& e) {
+        throw RunError(e.what());
+      }
+      if (log) *log << "inserted " << p.size() << " particles\n";
+      if (config.initial.settle.enabled) settle(config, dem, p, report, log, terminal);
+      break;
+    }
+    case InitialKind::Hdf5: {
+      const std::string file = config.initial.file.string();
+      Snapshot snap;
+      try {
+        snap = read_snapshot(config.initial.file);
+      } catch (const std::runtime_error& e) {
+        throw RunError(std::string("particles.initial.file: ") + e.what());
+      }
+      check_same_shape(snap.shape, config.shape, file);
+      p = std::move(snap.particles);
+      check_inside_box(p, config.shape, config.box_m, file);
+      if (log) *log << "read " << p.size() << " particles from " << file << "\n";
+      break;
+    }
+    case InitialKind::Csv: {
+      const std::string file = config.initial.file.string();
+      try {
+        p = read_particle_csv(config.initial.file, config.shape);
+      } catch (const std::runtime_error& e) {
+        throw RunError(std::string("particles.initial.file: ") + e.what());
+      }
+      check_inside_box(p, config.shape, config.box_m, file);
+      if (log) *log << "read " << p.size() << " particles from " << file << "\n";
+      break;
+    }
+  }
+  return p;
+}
+
+RunSummary run_simulation(const Config& config, const RunOptions& options) {
+  RunSummary summary;
+  summary.output_dir = options.output_dir ? *options.output_dir : config.output.dir;
+  const auto& dir = summary.output_dir;
+  std::error_code error;
+  std::filesystem::create_directories(dir / "snapshots", error);
+  if (error) throw RunError("output folder " + dir.string() + ": cannot create (" + error.message() + ")");
+  std::ostream* log = options.log;
+  const std::string config_json = config.source.dump(2);
+  try {
+    write_text_file_atomically(dir / "config.json", config_json + "\n");
+  } catch (const std::runtime_error& e) {
+    throw RunError(std::string("output folder ") + dir.string() + " is not writable: " + e.what());
+  }
+
+  DemSolver dem(DemSettings::from_config(config));
+  ParticleState particles = prepare_initial_state(config, dem, summary.settle, log, options.terminal);
+  dem.initialize(particles);
+
+  const double dt = config.dem.dt_s;
+  const auto steps = static_cast<std::int64_t>(std::llround(config.end_time_s / dt));
+  const std::int64_t snapshot_every =
+      config.output.snapshot_interval_s > 0 ? std::max<std::int64_t>(1, std::llround(config.output.snapshot_interval_s / dt)) : 0;
+  SnapshotMetadata meta{0.0, 0, config_json};
+  write_snapshot(dir / "initial.h5", particles, config.shape, meta);
+  if (log && summary.settle.performed) {
+    const BedMetrics bed = bed_metrics(particles, config.shape, config.box_m);
+    *log << "settled bed: height " << bed.height_m << " m, solid fraction " << bed.solid_fraction
+         << ", deepest overlap " << dem.contact_stats().max_overlap_m / config.shape.width() * 100.0
+         << " % of the width, " << summary.settle.steps << " DEM steps in " << summary.settle.wall_time_s << " s ("
+         << static_cast<double>(summary.settle.steps) / summary.settle.wall_time_s << " steps/s)\n";
+  }
+
+  std::optional<ProgressReporter> progress;
+  if (log && steps > 0) progress.emplace(*log, "run", config.end_time_s, config.output.progress_interval_s, options.terminal);
+  const auto start = Clock::now();
+  std::int64_t snapshot_index = 0;
+  for (std::int64_t step = 1; step <= steps; ++step) {
+    dem.step(particles);
+    const double t = static_cast<double>(step) * dt;
+    if (snapshot_every > 0 && step % snapshot_every == 0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "snapshot_%06lld.h5", static_cast<long long>(++snapshot_index));
+      write_snapshot(dir / "snapshots" / name, particles, config.shape, SnapshotMetadata{t, step, config_json});
+    }
+    if (progress) progress->update(t, step);
+  }
+  summary.steps = steps;
+  summary.simulated_time_s = static_cast<double>(steps) * dt;
+  summary.wall_time_s = seconds_since(start);
+  if (progress) progress->finish(summary.simulated_time_s, steps);
+  write_snapshot(dir / "final.h5", particles, config.shape, SnapshotMetadata{summary.simulated_time_s, steps, config_json});
+  summary.max_overlap_m = dem.contact_stats().max_overlap_m;
+  summary.neighbor_builds = dem.neighbor_list().builds();
+  summary.bed = bed_metrics(particles, config.shape, config.box_m);
+  return summary;
+}
+
+}  // namespace fluidbed

@@ -1,0 +1,124 @@
+// Laminar flow in a square duct (no-slip walls): the developed axial profile and the pressure
+// gradient against the analytic series solution, on three grids. Prints the table that
+// docs/validation.md quotes:  ./build/tests/fluidbed_tests --gtest_filter='GasDuct.*'
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "fluidbed/cfd/gas_solver.hpp"
+
+using namespace fluidbed;
+
+namespace {
+
+constexpr double kSide = 0.01;     // m, duct side a
+constexpr double kLength = 0.05;   // m, 5 a: entrance effects decay like exp(-4.4 z/a)
+constexpr double kU = 1e-3;        // m/s, Re = rho U a / mu = 0.67
+constexpr double kRho = 1.2, kMu = 1.8e-5;
+
+// Fully developed velocity in a square duct of side a for the pressure gradient G = -dp/dz
+// (e.g. White, Viscous Fluid Flow, Eq. 3-48), with centred coordinates |x|,|y| <= a/2.
+double duct_velocity(double x, double y, double G) {
+  const double h = 0.5 * kSide;
+  double s = 0.0;
+  for (int n = 1; n < 200; n += 2) {
+    const double sign = ((n - 1) / 2) % 2 == 0 ? 1.0 : -1.0;
+    const double q = n * M_PI / (2.0 * h);
+    s += sign / (n * n * n) * (1.0 - std::cosh(q * y) / std::cosh(n * M_PI / 2.0)) * std::cos(q * x);
+  }
+  return 16.0 * h * h * G / (kMu * M_PI * M_PI * M_PI) * s;
+}
+
+// G for a given mean velocity: U = (h^2 G / 3 mu) [1 - 192/pi^5 sum tanh(n pi/2)/n^5].
+double duct_gradient(double mean) {
+  const double h = 0.5 * kSide;
+  double s = 0.0;
+  for (int n = 1; n < 200; n += 2) s += std::tanh(n * M_PI / 2.0) / std::pow(n, 5);
+  return 3.0 * kMu * mean / (h * h * (1.0 - 192.0 / std::pow(M_PI, 5) * s));
+}
+
+struct DuctResult {
+  int n;
+  double profile_error;   // L2 of (w - w_exact) / L2 of w_exact, mid-length cell layer
+  double gradient_error;  // |G_num - G| / G
+  int iterations;
+  double seconds;
+};
+
+DuctResult run_duct(int n, int nz) {
+  GasConfig c;
+  c.enabled = true;
+  c.cells = {n, n, nz};
+  c.density_kg_m3 = kRho;
+  c.viscosity_pa_s = kMu;
+  c.inlet_velocity_m_s = kU;
+  c.side_walls = SideWalls::no_slip;
+  c.algorithm = GasAlgorithm::simple;
+  c.simple.tolerance = 1e-9;
+  c.simple.max_iterations = 5000;
+  c.simple.velocity_relaxation = 0.9;
+  c.simple.pressure_relaxation = 0.5;
+  c.pressure_solver.tolerance = 1e-10;
+  c.momentum_solver.tolerance = 1e-10;
+  c.momentum_solver.max_iterations = 2000;
+  const auto t0 = std::chrono::steady_clock::now();
+  GasSolver gas(c, Vec3(kSide, kSide, kLength), Vec3::Zero());
+  const GasStepDiagnostics d = gas.step(1.0);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const MacGrid& g = gas.grid();
+  const double G = duct_gradient(kU);
+  const int k = g.nz / 2;
+  double e2 = 0.0, w2 = 0.0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const Vec3 x = g.cell_centre(i, j, k);
+      const double exact = duct_velocity(x.x() - 0.5 * kSide, x.y() - 0.5 * kSide, G);
+      const double w = gas.cell_velocity(i, j, k).z();
+      e2 += (w - exact) * (w - exact);
+      w2 += exact * exact;
+    }
+  const double z1 = 0.4 * kLength, z2 = 0.6 * kLength;
+  const double g_num = -(gas.mean_pressure_at(z2) - gas.mean_pressure_at(z1)) / (z2 - z1);
+  return {n, std::sqrt(e2 / w2), std::abs(g_num - G) / G, d.outer_iterations, seconds};
+}
+
+void print(const DuctResult& r, const DuctResult* coarser) {
+  if (coarser) {
+    std::printf("| %2d | %.3e | %.2f | %.3e | %.2f | %5d | %.1f |\n", r.n, r.profile_error,
+                std::log2(coarser->profile_error / r.profile_error), r.gradient_error,
+                std::log2(coarser->gradient_error / r.gradient_error), r.iterations, r.seconds);
+  } else {
+    std::printf("| %2d | %.3e |  -   | %.3e |  -   | %5d | %.1f |\n", r.n, r.profile_error, r.gradient_error, r.iterations,
+                r.seconds);
+  }
+}
+
+}  // namespace
+
+// Diffusion is central and the no-slip wall sits half a cell from the nearest face, so the
+// developed solution is second order; upwind convection plays no part (u = v = 0, dw/dz = 0).
+// The observed order over the two refinements must lie in [1.8, 2.3]; the finest grid must be
+// within 1% (profile) of the series solution.
+TEST(GasDuct, LaminarProfileAndPressureGradientConvergeAtSecondOrder) {
+  std::printf("| n (cells per side) | profile L2 error | order | dp/dz error | order | SIMPLE iterations | s |\n");
+  const DuctResult r1 = run_duct(6, 20);
+  print(r1, nullptr);
+  const DuctResult r2 = run_duct(12, 20);
+  print(r2, &r1);
+  const DuctResult r3 = run_duct(24, 20);
+  print(r3, &r2);
+  for (const DuctResult* r : {&r2, &r3}) {
+    const DuctResult* c = r == &r2 ? &r1 : &r2;
+    const double order_profile = std::log2(c->profile_error / r->profile_error);
+    const double order_gradient = std::log2(c->gradient_error / r->gradient_error);
+    EXPECT_GT(order_profile, 1.8);
+    EXPECT_LT(order_profile, 2.3);
+    EXPECT_GT(order_gradient, 1.8);
+    EXPECT_LT(order_gradient, 2.3);
+  }
+  EXPECT_LT(r3.profile_error, 0.01);
+  EXPECT_LT(r3.gradient_error, 0.01);
+}
