@@ -24,6 +24,12 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+std::string vec_text(const Vec3& v) {
+  std::ostringstream os;
+  os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return os.str();
+}
+
 std::string shape_text(const Spherocylinder& s) {
   std::ostringstream os;
   os << "R = " << s.radius_m << " m, L = " << s.shaft_length_m << " m, rho = " << s.density_kg_m3 << " kg/m3";
@@ -49,8 +55,8 @@ void check_inside_box(const ParticleState& p, const Spherocylinder& shape, const
       for (int a = 0; a < 3; ++a) {
         if (end[a] < 0.0 || end[a] > box[a]) {
           std::ostringstream os;
-          os << source << ": particle " << p.id[i] << " at (" << p.position[i].transpose()
-             << ") m reaches outside the box [0, " << box.transpose() << "] m";
+          os << source << ": particle " << p.id[i] << " at " << vec_text(p.position[i])
+             << " m reaches outside the box [0, " << vec_text(box) << "] m";
           throw RunError(os.str());
         }
       }

@@ -27,6 +27,7 @@ void DemSolver::initialize(ParticleState& p) {
   external_force_.resize(p.size(), Vec3::Zero());
   neighbors_ = NeighborList();
   pair_spring_.clear();
+  update_axes(p);
   update_neighbors(p);
   // No earlier force is known to extrapolate the dashpot velocities with.
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -40,20 +41,28 @@ void DemSolver::step(ParticleState& p) {
   const double dt = settings_.dt_s;
   half_kick(p, settings_.shape, dt);
   drift_and_rotate(p, settings_.shape, dt);
+  update_axes(p);
   update_neighbors(p);
   compute_forces(p);
   half_kick(p, settings_.shape, dt);
 }
 
+void DemSolver::update_axes(const ParticleState& p) {
+  const std::size_t n = p.size();
+  axes_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
+  for (std::size_t i = 0; i < n; ++i) axes_[i] = p.axis(i);
+}
+
 void DemSolver::update_neighbors(ParticleState& p) {
-  if (!neighbors_.needs_rebuild(p, settings_.shape)) return;
+  if (!neighbors_.needs_rebuild(p, axes_, settings_.shape)) return;
   // Carry each surviving pair's tangential spring over to the new list: both lists are sorted by
   // partner within each particle, so a merge finds them.
   const bool had_list = neighbors_.offsets().size() == p.size() + 1;
   previous_offsets_ = neighbors_.offsets();
   previous_partners_ = neighbors_.partners();
   previous_spring_.swap(pair_spring_);
-  neighbors_.build(p, settings_.shape, settings_.box_m, settings_.skin_m);
+  neighbors_.build(p, axes_, settings_.shape, settings_.box_m, settings_.skin_m);
   const std::size_t n = p.size();
   pair_spring_.assign(neighbors_.pair_count(), Vec3::Zero());
   if (had_list) {
@@ -96,18 +105,18 @@ void DemSolver::compute_forces(ParticleState& p) {
   for (std::size_t i = 0; i < n; ++i) {
     contact_velocity_[i] = p.velocity[i] + half_dt_over_m * p.force[i];
     contact_angular_velocity_[i] =
-        angular_velocity(p.angular_momentum[i] + 0.5 * dt * p.torque[i], p.axis(i), shape);
+        angular_velocity(p.angular_momentum[i] + 0.5 * dt * p.torque[i], axes_[i], shape);
   }
 
 #pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMinParticles) reduction(max : max_overlap) reduction(+ : contacts)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& xi = p.position[i];
-    const Vec3 ui = p.axis(i);
+    const Vec3& ui = axes_[i];
     const Vec3& wi = contact_angular_velocity_[i];
     for (std::size_t k = neighbors_.begin(i); k < neighbors_.begin(i + 1); ++k) {
       const int j = partners[k];
       const Vec3& xj = p.position[j];
-      const Vec3 uj = p.axis(j);
+      const Vec3& uj = axes_[j];
       const auto cp = segment_closest_points(xi, ui, half, xj, uj, half);
       if (cp.distance_squared >= contact_range * contact_range) {
         pair_spring_[k].setZero();  // contact ended (or never began): its history is dropped
@@ -178,7 +187,13 @@ void DemSolver::add_wall_forces(ParticleState& p) {
 #pragma omp parallel for schedule(static) if (n > kParallelMinParticles) reduction(max : max_overlap) reduction(+ : contacts)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& x = p.position[i];
-    const Vec3 u = p.axis(i);
+    const Vec3& u = axes_[i];
+    // Most particles are far from every wall: one box test skips the twelve end-wall checks.
+    const Vec3 reach = ((half * u.cwiseAbs()).array() + radius).matrix();
+    if ((x - reach).minCoeff() > 0.0 && ((box - x) - reach).minCoeff() > 0.0) {
+      for (int slot = 0; slot < kWallSlotsPerParticle; ++slot) wall_spring_[i * kWallSlotsPerParticle + slot].setZero();
+      continue;
+    }
     const Vec3& w = contact_angular_velocity_[i];
     for (int e = 0; e < ends; ++e) {
       const Vec3 end = x + (e == 0 ? -half : half) * u;

@@ -7,8 +7,8 @@
 
 namespace fluidbed {
 
-void NeighborList::build(const ParticleState& p, const Spherocylinder& shape, const Vec3& box_m,
-                         double skin_m) {
+void NeighborList::build(const ParticleState& p, const std::vector<Vec3>& axes, const Spherocylinder& shape,
+                         const Vec3& box_m, double skin_m) {
   const std::size_t n = p.size();
   const double half = 0.5 * shape.shaft_length_m;
   const double list_range = 2.0 * shape.radius_m + skin_m;
@@ -47,7 +47,7 @@ void NeighborList::build(const ParticleState& p, const Spherocylinder& shape, co
 #pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& xi = p.position[i];
-    const Vec3 ui = p.axis(i);
+    const Vec3& ui = axes[i];
     end_a_at_build_[i] = xi - half * ui;
     end_b_at_build_[i] = xi + half * ui;
     std::vector<int>& mine = per_particle_[i];
@@ -68,7 +68,7 @@ void NeighborList::build(const ParticleState& p, const Spherocylinder& shape, co
             if (j <= static_cast<int>(i)) continue;
             const Vec3& xj = p.position[j];
             if ((xj - xi).squaredNorm() > (cell_edge * cell_edge)) continue;
-            const auto cp = segment_closest_points(xi, ui, half, xj, p.axis(j), half);
+            const auto cp = segment_closest_points(xi, ui, half, xj, axes[j], half);
             if (cp.distance_squared < range_sq) mine.push_back(j);
           }
         }
@@ -87,7 +87,8 @@ void NeighborList::build(const ParticleState& p, const Spherocylinder& shape, co
   ++builds_;
 }
 
-bool NeighborList::needs_rebuild(const ParticleState& p, const Spherocylinder& shape) const {
+bool NeighborList::needs_rebuild(const ParticleState& p, const std::vector<Vec3>& axes,
+                                 const Spherocylinder& shape) const {
   const std::size_t n = p.size();
   if (offsets_.size() != n + 1) return true;
   const double half = 0.5 * shape.shaft_length_m;
@@ -95,7 +96,7 @@ bool NeighborList::needs_rebuild(const ParticleState& p, const Spherocylinder& s
   int moved = 0;
 #pragma omp parallel for if (n > kParallelMinParticles) reduction(| : moved)
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 u = p.axis(i);
+    const Vec3& u = axes[i];
     const Vec3 a = p.position[i] - half * u;
     const Vec3 b = p.position[i] + half * u;
     moved |= ((a - end_a_at_build_[i]).squaredNorm() > limit_sq ||

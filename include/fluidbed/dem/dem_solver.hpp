@@ -53,6 +53,7 @@ class DemSolver {
   double contact_potential_energy(const ParticleState& p) const;
 
  private:
+  void update_axes(const ParticleState& p);
   void update_neighbors(ParticleState& p);
   void compute_forces(ParticleState& p);
   void add_wall_forces(ParticleState& p);
@@ -68,6 +69,7 @@ class DemSolver {
   std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
   std::vector<unsigned char> pair_touching_;
   std::vector<Vec3> contact_velocity_, contact_angular_velocity_;
+  std::vector<Vec3> axes_;  // unit axis of each particle at the current orientation
   // The list before the last rebuild, kept to carry springs over (buffers reused between builds).
   std::vector<std::size_t> previous_offsets_;
   std::vector<int> previous_partners_;

@@ -12,8 +12,10 @@ namespace fluidbed {
 class NeighborList {
  public:
   // A pair is listed when its shaft (segment) distance is below contact range + skin.
-  void build(const ParticleState& p, const Spherocylinder& shape, const Vec3& box_m, double skin_m);
-  bool needs_rebuild(const ParticleState& p, const Spherocylinder& shape) const;
+  // axes[i] is particle i's unit axis (precomputed once per step by the caller).
+  void build(const ParticleState& p, const std::vector<Vec3>& axes, const Spherocylinder& shape, const Vec3& box_m,
+             double skin_m);
+  bool needs_rebuild(const ParticleState& p, const std::vector<Vec3>& axes, const Spherocylinder& shape) const;
 
   // Half list in CSR form: partners j > i of particle i are partners[begin(i) .. begin(i+1)),
   // sorted ascending, so history can be carried over to the next list by a merge.

@@ -1,0 +1,168 @@
+// End-to-end: the fluidbed binary with good and bad configs, as a user runs it.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "fluidbed/io/snapshot.hpp"
+
+namespace fluidbed {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// stderr_only: the error stream alone, as a user's script would see it with stdout redirected.
+Result run_fluidbed(const std::string& args, bool stderr_only = false) {
+  const std::string command =
+      std::string(FLUIDBED_BINARY) + " " + args + (stderr_only ? " 2>&1 >/dev/null" : " 2>&1");
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe)) r.output += buffer.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("fluidbed_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write_config(const std::string& text) {
+    const fs::path p = dir_ / "config.json";
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+  // A bad config or input gives exactly one line on stderr, naming the problem, and a non-zero
+  // exit (not a signal).
+  void expect_one_line_error(const std::string& config_text, const std::string& words) {
+    const Result r =
+        run_fluidbed("run " + write_config(config_text) + " --output " + (dir_ / "out").string(), true);
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    EXPECT_LT(r.exit_code, 128) << "crashed: " << r.output;
+    EXPECT_NE(r.output.find(words), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("fluidbed: error: "), 0u) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  }
+
+  fs::path dir_;
+};
+
+const char* kGood = R"({
+  "domain": {"size": [0.03, 0.03, 0.06]},
+  "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
+                "initial": {"type": "generate", "count": 20, "region": {"min": [0, 0, 0.01], "max": [0.03, 0.03, 0.05]},
+                            "settle": {"enabled": false}}},
+  "time": {"end": 0.002},
+  "output": {"snapshot_interval": 0.001}
+})";
+
+TEST_F(CliTest, HelpListsTheRunCommand) {
+  const Result r = run_fluidbed("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("run"), std::string::npos);
+  const Result run_help = run_fluidbed("run --help");
+  EXPECT_EQ(run_help.exit_code, 0);
+  EXPECT_NE(run_help.output.find("--threads"), std::string::npos);
+  EXPECT_NE(run_help.output.find("--output"), std::string::npos);
+}
+
+TEST_F(CliTest, RunWritesSnapshotsThatReadBack) {
+  const fs::path out = dir_ / "out";
+  const Result r = run_fluidbed("run " + write_config(kGood) + " --threads 1 --output " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"config.json", "initial.h5", "final.h5", "snapshots/snapshot_000001.h5", "snapshots/snapshot_000002.h5"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const Snapshot s = read_snapshot(out / "snapshots/snapshot_000002.h5");
+  EXPECT_EQ(s.particles.size(), 20u);
+  EXPECT_NEAR(s.metadata.time_s, 0.002, 1e-12);
+  EXPECT_EQ(s.metadata.step, 200);
+  EXPECT_NE(s.metadata.config_json.find("snapshot_interval"), std::string::npos);
+  // Gravity for 2 ms from rest, no contacts: v_z = -g t.
+  for (std::size_t i = 0; i < s.particles.size(); ++i) EXPECT_NEAR(s.particles.velocity[i].z(), -9.81 * 0.002, 1e-9);
+  // A run started from that snapshot goes on from the same particles.
+  const std::string again = std::string(R"({
+    "domain": {"size": [0.03, 0.03, 0.06]},
+    "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
+                  "initial": {"type": "hdf5", "file": ")") + (out / "final.h5").string() + R"("}},
+    "time": {"end": 0.001}})";
+  const Result r2 = run_fluidbed("run " + write_config(again) + " --output " + (dir_ / "out2").string());
+  ASSERT_EQ(r2.exit_code, 0) << r2.output;
+  EXPECT_NE(r2.output.find("read 20 particles"), std::string::npos) << r2.output;
+}
+
+TEST_F(CliTest, MissingKey) {
+  expect_one_line_error(R"({"particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297}})",
+                        "config: domain: required key is missing");
+}
+
+TEST_F(CliTest, WrongType) {
+  std::string c = kGood;
+  c.replace(c.find("\"density\": 1297"), 15, "\"density\": \"heavy\"");
+  expect_one_line_error(c, "particles.density: expected a number, got string");
+}
+
+TEST_F(CliTest, NegativeValue) {
+  std::string c = kGood;
+  c.replace(c.find("\"time\": {\"end\": 0.002}"), 22, "\"dem\": {\"dt\": -1e-5}");
+  expect_one_line_error(c, "dem.dt: expected a number > 0");
+}
+
+TEST_F(CliTest, UnknownKey) {
+  std::string c = kGood;
+  c.replace(c.find("\"time\": {\"end\": 0.002}"), 22, "\"time\": {\"ends\": 0.002}");
+  expect_one_line_error(c, "time.ends: unknown key; did you mean \"time.end\"?");
+}
+
+TEST_F(CliTest, MissingInputFile) {
+  expect_one_line_error(R"({"domain": {"size": [0.1, 0.1, 0.1]},
+    "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
+                  "initial": {"type": "csv", "file": "/no/such/particles.csv"}}})",
+                        "particles.initial.file: no such file: /no/such/particles.csv");
+}
+
+TEST_F(CliTest, InvalidJson) { expect_one_line_error("{\"domain\": ", "is not valid JSON"); }
+
+TEST_F(CliTest, CorruptInitialFile) {
+  std::ofstream(dir_ / "bed.h5") << "garbage";
+  expect_one_line_error(std::string(R"({"domain": {"size": [0.1, 0.1, 0.1]},
+    "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
+                  "initial": {"type": "hdf5", "file": ")") + (dir_ / "bed.h5").string() + R"("}}})",
+                        "not an HDF5 file");
+}
+
+TEST_F(CliTest, ParticleOutsideTheBox) {
+  std::ofstream(dir_ / "p.csv") << "x,y,z,ux,uy,uz\n0.05,0.05,0.2,0,0,1\n";
+  expect_one_line_error(std::string(R"({"domain": {"size": [0.1, 0.1, 0.1]},
+    "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
+                  "initial": {"type": "csv", "file": ")") + (dir_ / "p.csv").string() + R"("}}})",
+                        "particle 0 at (0.05, 0.05, 0.2) m reaches outside the box [0, (0.1, 0.1, 0.1)] m");
+}
+
+TEST_F(CliTest, MissingConfigFile) {
+  const Result r = run_fluidbed("run /no/such/config.json");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("/no/such/config.json"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace fluidbed
