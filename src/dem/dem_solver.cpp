@@ -101,12 +101,17 @@ void DemSolver::compute_forces(ParticleState& p) {
   contact_velocity_.resize(n);
   contact_angular_velocity_.resize(n);
   const double half_dt_over_m = 0.5 * dt / shape.mass();
+  const InverseInertia inverse_inertia(shape);
 #pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
     contact_velocity_[i] = p.velocity[i] + half_dt_over_m * p.force[i];
     contact_angular_velocity_[i] =
-        angular_velocity(p.angular_momentum[i] + 0.5 * dt * p.torque[i], axes_[i], shape);
+        angular_velocity(p.angular_momentum[i] + 0.5 * dt * p.torque[i], axes_[i], inverse_inertia);
   }
+  // Centres farther apart than L + 2R cannot touch, whatever the orientations: a cheap test that
+  // spares the segment distance for the listed pairs that are not (yet) in contact.
+  const double reach = shape.shaft_length_m + contact_range;
+  const double reach_sq = reach * reach;
 
 #pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMinParticles) reduction(max : max_overlap) reduction(+ : contacts)
   for (std::size_t i = 0; i < n; ++i) {
@@ -117,7 +122,8 @@ void DemSolver::compute_forces(ParticleState& p) {
       const int j = partners[k];
       const Vec3& xj = p.position[j];
       const Vec3& uj = axes_[j];
-      const auto cp = segment_closest_points(xi, ui, half, xj, uj, half);
+      const bool may_touch = (xj - xi).squaredNorm() < reach_sq;
+      const auto cp = may_touch ? segment_closest_points(xi, ui, half, xj, uj, half) : SegmentClosestPoints{0, 0, reach_sq};
       if (cp.distance_squared >= contact_range * contact_range) {
         pair_spring_[k].setZero();  // contact ended (or never began): its history is dropped
         pair_touching_[k] = 0;

@@ -16,12 +16,15 @@ void half_kick(ParticleState& p, const Spherocylinder& shape, double dt_s) {
 }
 
 Quat free_rotation(const Quat& q, const Vec3& angular_momentum, const Spherocylinder& shape, double dt_s) {
+  return free_rotation(q, angular_momentum, InverseInertia(shape), dt_s);
+}
+
+Quat free_rotation(const Quat& q, const Vec3& angular_momentum, const InverseInertia& inv, double dt_s) {
   const double l_size = angular_momentum.norm();
   if (l_size == 0.0) return q;
   const Vec3 axis = q * Vec3::UnitZ();
-  const double precession_angle = l_size / shape.inertia_across() * dt_s;
-  const double spin_angle =
-      angular_momentum.dot(axis) * (1.0 / shape.inertia_axial() - 1.0 / shape.inertia_across()) * dt_s;
+  const double precession_angle = l_size * inv.across * dt_s;
+  const double spin_angle = angular_momentum.dot(axis) * (inv.axial - inv.across) * dt_s;
   const Quat precession(Eigen::AngleAxisd(precession_angle, angular_momentum / l_size));
   const Quat spin(Eigen::AngleAxisd(spin_angle, Vec3::UnitZ()));  // body frame: applied on the right
   return (precession * q * spin).normalized();
@@ -29,10 +32,11 @@ Quat free_rotation(const Quat& q, const Vec3& angular_momentum, const Spherocyli
 
 void drift_and_rotate(ParticleState& p, const Spherocylinder& shape, double dt_s) {
   const std::size_t n = p.size();
+  const InverseInertia inverse_inertia(shape);
 #pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
     p.position[i] += dt_s * p.velocity[i];
-    p.orientation[i] = free_rotation(p.orientation[i], p.angular_momentum[i], shape, dt_s);
+    p.orientation[i] = free_rotation(p.orientation[i], p.angular_momentum[i], inverse_inertia, dt_s);
   }
 }
 

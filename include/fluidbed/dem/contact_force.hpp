@@ -34,7 +34,7 @@ ContactLaw make_contact_law(const ContactConfig& config, double particle_mass_kg
 // v12 is the velocity of body 1 relative to body 2 at the contact point. tangential_spring is
 // this contact's accumulated elastic tangential displacement: rotated into the current tangent
 // plane, advanced by v12_t dt, and rescaled when the Coulomb cap holds.
-inline Vec3 contact_force(const ContactCoefficients& c, const Vec3& normal, double overlap_m,
+__attribute__((always_inline)) inline Vec3 contact_force(const ContactCoefficients& c, const Vec3& normal, double overlap_m,
                           const Vec3& v12, double dt_s, Vec3& tangential_spring) {
   const double vn = v12.dot(normal);
   const double fn = c.k_n * overlap_m + c.eta_n * vn;  // > 0 pushes the bodies apart

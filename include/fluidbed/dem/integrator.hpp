@@ -14,5 +14,6 @@ void half_kick(ParticleState& p, const Spherocylinder& shape, double dt_s);
 void drift_and_rotate(ParticleState& p, const Spherocylinder& shape, double dt_s);
 // The torque-free flow of one orientation over dt.
 Quat free_rotation(const Quat& q, const Vec3& angular_momentum, const Spherocylinder& shape, double dt_s);
+Quat free_rotation(const Quat& q, const Vec3& angular_momentum, const InverseInertia& inverse_inertia, double dt_s);
 
 }  // namespace fluidbed

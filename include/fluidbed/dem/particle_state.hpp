@@ -25,11 +25,18 @@ struct ParticleState {
   Vec3 axis(std::size_t i) const { return orientation[i] * Vec3::UnitZ(); }
 };
 
+// Inverse inertia of a symmetric top, for the hot loops (the shape's accessors recompute it).
+struct InverseInertia {
+  double across = 0.0, axial = 0.0;
+  explicit InverseInertia(const Spherocylinder& s) : across(1.0 / s.inertia_across()), axial(1.0 / s.inertia_axial()) {}
+};
+
 // Angular velocity of a symmetric top: I^-1 L with I = I_across (1 - u u^T) + I_axial u u^T.
+inline Vec3 angular_velocity(const Vec3& angular_momentum, const Vec3& axis, const InverseInertia& inv) {
+  return inv.across * angular_momentum + (inv.axial - inv.across) * angular_momentum.dot(axis) * axis;
+}
 inline Vec3 angular_velocity(const Vec3& angular_momentum, const Vec3& axis, const Spherocylinder& s) {
-  const double inv_across = 1.0 / s.inertia_across();
-  const double inv_axial = 1.0 / s.inertia_axial();
-  return inv_across * angular_momentum + (inv_axial - inv_across) * angular_momentum.dot(axis) * axis;
+  return angular_velocity(angular_momentum, axis, InverseInertia(s));
 }
 
 inline Vec3 angular_momentum_from_velocity(const Vec3& omega, const Vec3& axis, const Spherocylinder& s) {
