@@ -20,18 +20,18 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
 # The git commit goes into every output file's metadata, so a result can be traced to its code.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE FLUIDBED_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT FLUIDBED_GIT_COMMIT)
-  set(FLUIDBED_GIT_COMMIT "unknown")
-endif()
-configure_file(include/fluidbed/version.hpp.in ${CMAKE_BINARY_DIR}/generated/fluidbed/version.hpp @ONLY)
+set(FLUIDBED_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/fluidbed/version.hpp)
+add_custom_target(fluidbed_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT_FILE=${FLUIDBED_VERSION_HEADER}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${FLUIDBED_VERSION_HEADER}
+  COMMENT "fluidbed version header")
 
 set(FLUIDBED_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 file(GLOB_RECURSE FLUIDBED_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(fluidbed_core STATIC ${FLUIDBED_SOURCES})
+add_dependencies(fluidbed_core fluidbed_version)
 target_include_directories(fluidbed_core PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(fluidbed_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(fluidbed_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX
