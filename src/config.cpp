@@ -127,28 +127,47 @@ Config parse_config(const nlohmann::json& j, const std::string& default_output_d
   domain.reject_unknown_keys();
   config.gravity_m_s2 = root.vec3("gravity", config.gravity_m_s2);
 
-  const ConfigReader particles = root.child("particles");
-  config.shape = parse_shape(particles);
-  const double longest = config.shape.total_length();
-  for (int a = 0; a < 3; ++a) {
-    if (config.box_m[a] <= longest) {
-      domain.fail("size", "the box must be longer than a particle (" + std::to_string(longest) +
-                              " m) along every axis");
-    }
-  }
-  config.initial = parse_initial(particles.optional_child("initial"), config.box_m, config.shape,
-                                 config.gravity_m_s2);
-  particles.reject_unknown_keys();
-
-  const ConfigReader dem = root.optional_child("dem");
-  config.dem.dt_s = dem.positive("dt", config.dem.dt_s);
-  config.dem.contact = parse_contact(dem.optional_child("contact"));
-  const ConfigReader neighbor = dem.optional_child("neighbor");
-  config.dem.neighbor.skin_m = neighbor.positive("skin", 0.5 * config.shape.width());
-  neighbor.reject_unknown_keys();
-  dem.reject_unknown_keys();
-
   config.gas = parse_gas_config(root.optional_child("gas"));
+  // A gas-only run (fixed porous zone or empty column) has no particles.
+  config.has_particles = root.has("particles") || !config.gas.enabled;
+  if (config.has_particles) {
+    const ConfigReader particles = root.child("particles");
+    config.shape = parse_shape(particles);
+    const double longest = config.shape.total_length();
+    for (int a = 0; a < 3; ++a) {
+      if (config.box_m[a] <= longest) {
+        domain.fail("size", "the box must be longer than a particle (" + std::to_string(longest) +
+                                " m) along every axis");
+      }
+    }
+    config.initial = parse_initial(particles.optional_child("initial"), config.box_m, config.shape,
+                                   config.gravity_m_s2);
+    particles.reject_unknown_keys();
+
+    const ConfigReader dem = root.optional_child("dem");
+    config.dem.dt_s = dem.positive("dt", config.dem.dt_s);
+    config.dem.contact = parse_contact(dem.optional_child("contact"));
+    const ConfigReader neighbor = dem.optional_child("neighbor");
+    config.dem.neighbor.skin_m = neighbor.positive("skin", 0.5 * config.shape.width());
+    neighbor.reject_unknown_keys();
+    dem.reject_unknown_keys();
+  } else {
+    config.initial.settle.enabled = false;
+    if (root.has("dem")) root.fail("dem", "a gas-only run (no \"particles\") takes no DEM settings");
+  }
+
+  if (config.gas.enabled && config.has_particles) {
+    config.coupling = parse_coupling_config(root.optional_child("coupling"));
+    const double ratio = config.gas.dt_s / config.dem.dt_s;
+    const double whole = std::round(ratio);
+    if (whole < 1.0 || std::abs(ratio - whole) > 1e-9 * ratio) {
+      root.fail("dem.dt", "(" + std::to_string(config.dem.dt_s) + " s) must divide gas.dt (" +
+                           std::to_string(config.gas.dt_s) + " s) a whole number of times");
+    }
+    config.coupling.dem_steps_per_cfd_step = static_cast<int>(whole);
+  } else if (root.has("coupling")) {
+    root.fail("coupling", "needs gas.enabled = true and particles");
+  }
 
   const ConfigReader time = root.optional_child("time");
   config.end_time_s = time.non_negative("end", 0.0);
@@ -158,6 +177,8 @@ Config parse_config(const nlohmann::json& j, const std::string& default_output_d
   config.output.dir = output.string("dir", default_output_dir);
   config.output.snapshot_interval_s = output.non_negative("snapshot_interval", 0.0);
   config.output.progress_interval_s = output.positive("progress_interval", 1.0);
+  const double outer_dt = config.gas.enabled ? config.gas.dt_s : config.dem.dt_s;
+  config.output.timeseries_interval_s = output.positive("timeseries_interval", 10.0 * outer_dt);
   output.reject_unknown_keys();
 
   root.reject_unknown_keys();

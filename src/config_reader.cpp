@@ -170,6 +170,22 @@ Vec3 ConfigReader::vec3(const std::string& key, const Vec3& default_value) const
   return has(key) ? vec3(key) : default_value;
 }
 
+std::vector<double> ConfigReader::numbers(const std::string& key, std::size_t count,
+                                          const std::vector<double>& default_value) const {
+  mark(key);
+  if (!has(key)) return default_value;
+  const auto& j = get(key);
+  const std::string expected = "expected an array of " + std::to_string(count) + " numbers";
+  if (!j.is_array() || j.size() != count) fail(key, expected + ", got " + j.dump());
+  std::vector<double> out(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!j[i].is_number()) fail(key, expected + ", got " + j.dump());
+    out[i] = j[i].get<double>();
+    if (!std::isfinite(out[i])) fail(key, "expected finite numbers");
+  }
+  return out;
+}
+
 ConfigReader ConfigReader::child(const std::string& key) const {
   const auto& j = get(key);
   if (!j.is_object()) fail(key, "expected an object, got " + type_name(j));

@@ -8,6 +8,8 @@
 #include <ostream>
 #include <sstream>
 
+#include "fluidbed/cfd/gas_solver.hpp"
+#include "fluidbed/coupling/fluid_particle_coupling.hpp"
 #include "fluidbed/dem/insertion.hpp"
 #include "fluidbed/io/atomic_file.hpp"
 #include "fluidbed/io/particle_csv.hpp"
@@ -157,6 +159,57 @@ ParticleState prepare_initial_state(const Config& config, DemSolver& dem, Settle
   return p;
 }
 
+namespace {
+
+// One row per output.timeseries_interval; the whole table is rewritten atomically with each
+// snapshot, so the file on disk is always complete.
+class TimeSeries {
+ public:
+  explicit TimeSeries(bool gas) : gas_(gas) {}
+  void add(double t, const ParticleState* p, const Spherocylinder& shape, const DemSolver* dem,
+           const GasStepDiagnostics* d, double gas_kinetic_energy) {
+    std::ostringstream row;
+    row.precision(9);
+    row << t;
+    if (p) {
+      row << "," << bed_height(*p, shape) << ","
+          << translational_kinetic_energy(*p, shape) + rotational_kinetic_energy(*p, shape) << ","
+          << (dem ? dem->contact_stats().max_overlap_m : 0.0);
+    } else {
+      row << ",,,";
+    }
+    if (gas_ && d) {
+      row << "," << d->pressure_drop_pa << "," << d->mass_imbalance_max << "," << d->mass_imbalance_global << ","
+          << d->clamped_cells << "," << d->pressure_iterations << "," << d->cfl << "," << gas_kinetic_energy;
+    }
+    rows_ += row.str() + "\n";
+  }
+  void write(const std::filesystem::path& file) const {
+    std::string header = "time_s,bed_height_m,particle_kinetic_energy_J,max_overlap_m";
+    if (gas_) {
+      header += ",pressure_drop_pa,mass_imbalance_max,mass_imbalance_global,clamped_cells,pressure_iterations,cfl,"
+                "gas_kinetic_energy_J";
+    }
+    write_text_file_atomically(file, header + "\n" + rows_);
+  }
+
+ private:
+  bool gas_;
+  std::string rows_;
+};
+
+double gas_kinetic_energy(const GasSolver& gas, CellVectorField& scratch) {
+  gas.cell_velocity(scratch);
+  const auto& eps = gas.void_fraction();
+  double sum = 0.0;
+  for (std::size_t c = 0; c < scratch.size(); ++c) {
+    sum += eps[c] * (scratch.x[c] * scratch.x[c] + scratch.y[c] * scratch.y[c] + scratch.z[c] * scratch.z[c]);
+  }
+  return 0.5 * gas.config().density_kg_m3 * gas.grid().cell_volume_m3() * sum;
+}
+
+}  // namespace
+
 RunSummary run_simulation(const Config& config, const RunOptions& options) {
   RunSummary summary;
   summary.output_dir = options.output_dir ? *options.output_dir : config.output.dir;
@@ -172,16 +225,44 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
     throw RunError(std::string("output folder ") + dir.string() + " is not writable: " + e.what());
   }
 
+  // State: particles (unless gas-only), the gas (if enabled), and what couples them.
+  const bool with_particles = config.has_particles;
+  const bool with_gas = config.gas.enabled;
   DemSolver dem(DemSettings::from_config(config));
-  ParticleState particles = prepare_initial_state(config, dem, summary.settle, log, options.terminal);
-  dem.initialize(particles);
+  ParticleState particles;
+  if (with_particles) {
+    particles = prepare_initial_state(config, dem, summary.settle, log, options.terminal);
+    dem.initialize(particles);
+  }
+  std::optional<GasSolver> gas;
+  std::optional<FluidParticleCoupling> coupling;
+  if (with_gas) {
+    gas.emplace(config.gas, config.box_m, config.gravity_m_s2);
+    if (with_particles) {
+      coupling.emplace(config.coupling, config.shape,
+                       closures::FluidProperties{config.gas.density_kg_m3, config.gas.viscosity_pa_s}, gas->grid());
+      gas->initialise_void_fraction(coupling->update_void_fraction(particles));
+    } else {
+      gas->initialise_void_fraction(std::vector<double>(gas->grid().cell_count(), 1.0));
+    }
+  }
+  std::vector<Vec3>* hydrodynamic_force = coupling ? &dem.external_force() : nullptr;
+  auto content = [&]() {
+    return SnapshotContent{with_particles ? &particles : nullptr, &config.shape, hydrodynamic_force,
+                           gas ? &*gas : nullptr};
+  };
 
-  const double dt = config.dem.dt_s;
+  // The outer step is the CFD step when there is gas (with its DEM substeps), else the DEM step.
+  const int substeps = with_gas ? (with_particles ? config.coupling.dem_steps_per_cfd_step : 0) : 1;
+  const double dt = with_gas ? config.gas.dt_s : config.dem.dt_s;
   const auto steps = static_cast<std::int64_t>(std::llround(config.end_time_s / dt));
-  const std::int64_t snapshot_every =
-      config.output.snapshot_interval_s > 0 ? std::max<std::int64_t>(1, std::llround(config.output.snapshot_interval_s / dt)) : 0;
-  SnapshotMetadata meta{0.0, 0, config_json};
-  write_snapshot(dir / "initial.h5", particles, config.shape, meta);
+  auto every = [&](double interval) {
+    return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / dt)) : std::int64_t{0};
+  };
+  const std::int64_t snapshot_every = every(config.output.snapshot_interval_s);
+  const std::int64_t series_every = every(config.output.timeseries_interval_s);
+
+  write_snapshot(dir / "initial.h5", content(), SnapshotMetadata{0.0, 0, config_json});
   if (log && summary.settle.performed) {
     const BedMetrics bed = bed_metrics(particles, config.shape, config.box_m);
     *log << "settled bed: height " << bed.height_m << " m, solid fraction " << bed.solid_fraction
@@ -190,28 +271,59 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
          << static_cast<double>(summary.settle.steps) / summary.settle.wall_time_s << " steps/s)\n";
   }
 
+  TimeSeries series(with_gas);
+  GasStepDiagnostics diagnostics;
+  CellVectorField scratch;
   std::optional<ProgressReporter> progress;
   if (log && steps > 0) progress.emplace(*log, "run", config.end_time_s, config.output.progress_interval_s, options.terminal);
   const auto start = Clock::now();
   std::int64_t snapshot_index = 0;
   for (std::int64_t step = 1; step <= steps; ++step) {
-    dem.step(particles);
+    if (gas) {
+      if (coupling) {
+        gas->set_void_fraction(coupling->update_void_fraction(particles));
+        coupling->prepare_exchange(particles, *gas);
+        gas->set_particle_coupling(coupling->beta(), coupling->particle_velocity(), coupling->source());
+      }
+      diagnostics = gas->step(config.gas.dt_s);
+      summary.pressure_iterations += diagnostics.pressure_iterations;
+      if (coupling) coupling->compute_particle_forces(particles, *gas, dem.external_force());
+    }
+    for (int sub = 0; sub < substeps; ++sub) dem.step(particles);
+
     const double t = static_cast<double>(step) * dt;
+    if (series_every > 0 && step % series_every == 0) {
+      series.add(t, with_particles ? &particles : nullptr, config.shape, with_particles ? &dem : nullptr,
+                 gas ? &diagnostics : nullptr, gas ? gas_kinetic_energy(*gas, scratch) : 0.0);
+    }
     if (snapshot_every > 0 && step % snapshot_every == 0) {
       char name[32];
       std::snprintf(name, sizeof name, "snapshot_%06lld.h5", static_cast<long long>(++snapshot_index));
-      write_snapshot(dir / "snapshots" / name, particles, config.shape, SnapshotMetadata{t, step, config_json});
+      write_snapshot(dir / "snapshots" / name, content(), SnapshotMetadata{t, step, config_json});
+      series.write(dir / "timeseries.csv");
     }
-    if (progress) progress->update(t, step);
+    if (progress) {
+      std::string extra;
+      if (gas) {
+        std::ostringstream os;
+        os << std::setprecision(4) << "dp " << diagnostics.pressure_drop_pa << " Pa, CFL " << diagnostics.cfl;
+        extra = os.str();
+      }
+      progress->update(t, step, extra);
+    }
   }
   summary.steps = steps;
   summary.simulated_time_s = static_cast<double>(steps) * dt;
   summary.wall_time_s = seconds_since(start);
   if (progress) progress->finish(summary.simulated_time_s, steps);
-  write_snapshot(dir / "final.h5", particles, config.shape, SnapshotMetadata{summary.simulated_time_s, steps, config_json});
-  summary.max_overlap_m = dem.contact_stats().max_overlap_m;
-  summary.neighbor_builds = dem.neighbor_list().builds();
-  summary.bed = bed_metrics(particles, config.shape, config.box_m);
+  write_snapshot(dir / "final.h5", content(), SnapshotMetadata{summary.simulated_time_s, steps, config_json});
+  series.write(dir / "timeseries.csv");
+  if (with_particles) {
+    summary.max_overlap_m = dem.contact_stats().max_overlap_m;
+    summary.neighbor_builds = dem.neighbor_list().builds();
+    summary.bed = bed_metrics(particles, config.shape, config.box_m);
+  }
+  summary.last_gas_step = diagnostics;
   return summary;
 }
 

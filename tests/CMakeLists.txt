@@ -7,4 +7,6 @@ target_compile_definitions(fluidbed_tests PRIVATE
   FLUIDBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(fluidbed_tests fluidbed)
 include(GoogleTest)
-gtest_discover_tests(fluidbed_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+# ctest runs tests side by side (-j); more OpenMP threads than cores would make every barrier
+# wait for a descheduled thread, so each test process gets one.
+gtest_discover_tests(fluidbed_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")

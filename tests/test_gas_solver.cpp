@@ -194,3 +194,44 @@ TEST(GasSolverErrors, BadInputsRejected) {
   EXPECT_EQ(gas.void_fraction()[0], 0.3);  // clamped at eps_min
   EXPECT_EQ(gas.step().clamped_cells, 16);
 }
+
+// The two pressure preconditioners solve the same equation: after a few bed-like steps the
+// pressures must agree to the solver tolerance (1e-10 relative residual -> ~1e-8 Pa here), and the
+// multigrid one must need far fewer iterations (the reason it is the default).
+TEST(GasPressureSolver, MultigridAndZlineAgree) {
+  const Vec3 box(0.06, 0.06, 0.3);
+  std::vector<double> p[2];
+  int iterations[2] = {0, 0};
+  for (int m = 0; m < 2; ++m) {
+    GasConfig c = column_config(6, 6, 30, 1.5);
+    c.pressure_solver.tolerance = 1e-10;
+    c.pressure_solver.max_iterations = 2000;
+    c.pressure_preconditioner = m == 0 ? PressurePreconditioner::multigrid : PressurePreconditioner::zline;
+    GasSolver gas(c, box, kGravity);
+    const MacGrid& g = gas.grid();
+    std::vector<double> eps(g.cell_count()), beta(g.cell_count());
+    CellVectorField vp, src;
+    vp.resize(g.cell_count());
+    src.resize(g.cell_count());
+    for (int s = 0; s < 5; ++s) {
+      for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+          for (int i = 0; i < g.nx; ++i) {
+            const std::size_t cell = g.cell(i, j, k);
+            eps[cell] = k < 10 ? 0.45 + 0.1 * std::sin(i + 2.0 * j + 0.5 * k + 0.3 * s) : 1.0;
+            beta[cell] = k < 10 ? 2e4 * (1.0 - eps[cell]) : 0.0;
+          }
+      if (s == 0) gas.initialise_void_fraction(eps); else gas.set_void_fraction(eps);
+      gas.set_particle_coupling(beta, vp, src);
+      iterations[m] += gas.step().pressure_iterations;
+    }
+    p[m] = gas.pressure_pa();
+  }
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t c = 0; c < p[0].size(); ++c) {
+    diff = std::max(diff, std::abs(p[0][c] - p[1][c]));
+    scale = std::max(scale, std::abs(p[0][c]));
+  }
+  EXPECT_LT(diff, 1e-7 * scale);
+  EXPECT_LT(iterations[0], iterations[1]);
+}

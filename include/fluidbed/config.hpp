@@ -9,6 +9,7 @@
 
 #include "fluidbed/cfd/gas_config.hpp"
 #include "fluidbed/config_reader.hpp"
+#include "fluidbed/coupling/coupling_config.hpp"
 #include "fluidbed/shape.hpp"
 #include "fluidbed/vec.hpp"
 
@@ -62,15 +63,18 @@ struct OutputConfig {
   std::filesystem::path dir;
   double snapshot_interval_s = 0.0;  // 0: only the final state
   double progress_interval_s = 1.0;  // wall-clock seconds between progress lines
+  double timeseries_interval_s = 0.0;  // simulated time between time-series rows (0: 10 outer steps)
 };
 
 struct Config {
   Vec3 box_m = Vec3::Zero();  // the box spans [0, box_m] in x, y, z
   Vec3 gravity_m_s2 = Vec3(0, 0, -9.81);
+  bool has_particles = true;  // false only for gas-only runs (no "particles" object)
   Spherocylinder shape;
   DemConfig dem;
   InitialConfig initial;
   GasConfig gas;
+  CouplingConfig coupling;  // used when the gas is enabled and there are particles
   double end_time_s = 0.0;
   OutputConfig output;
   nlohmann::json source;  // the config as given, stored in every output file

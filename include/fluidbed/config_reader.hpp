@@ -47,6 +47,8 @@ class ConfigReader {
                      const std::string& default_value) const;
   Vec3 vec3(const std::string& key) const;
   Vec3 vec3(const std::string& key, const Vec3& default_value) const;
+  // An array of exactly `count` finite numbers.
+  std::vector<double> numbers(const std::string& key, std::size_t count, const std::vector<double>& default_value) const;
 
   ConfigReader child(const std::string& key) const;  // required object
   // Optional object: an absent key reads as an empty object, so defaults apply.

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "fluidbed/analysis/bed_metrics.hpp"
+#include "fluidbed/cfd/gas_solver.hpp"
 #include "fluidbed/config.hpp"
 #include "fluidbed/dem/dem_solver.hpp"
 #include "fluidbed/dem/particle_state.hpp"
@@ -35,12 +36,14 @@ struct SettleReport {
 struct RunSummary {
   std::filesystem::path output_dir;
   SettleReport settle;
-  std::int64_t steps = 0;  // of the run proper, after any settling
+  std::int64_t steps = 0;  // outer steps of the run proper: CFD steps with gas, else DEM steps
   double simulated_time_s = 0.0;
   double wall_time_s = 0.0;       // of the run proper
   double max_overlap_m = 0.0;     // deepest overlap at the end
   std::size_t neighbor_builds = 0;
   BedMetrics bed;                 // at the end
+  std::int64_t pressure_iterations = 0;  // summed over the run
+  GasStepDiagnostics last_gas_step;
 };
 
 // Particles of the config's initial state; generated beds are inserted and settled (using dem).

@@ -11,7 +11,6 @@ LinearSolverConfig parse_linear_solver(const ConfigReader& r, const LinearSolver
   LinearSolverConfig s;
   s.tolerance = r.in_range("tolerance", 0.0, false, 1.0, false, defaults.tolerance);
   s.max_iterations = static_cast<int>(r.integer("max_iterations", 1, defaults.max_iterations));
-  r.reject_unknown_keys();
   return s;
 }
 
@@ -73,8 +72,15 @@ GasConfig parse_gas_config(const ConfigReader& gas) {
       simple.in_range("pressure_relaxation", 0.0, false, 1.0, true, c.simple.pressure_relaxation);
   simple.reject_unknown_keys();
 
-  c.pressure_solver = parse_linear_solver(gas.optional_child("pressure_solver"), c.pressure_solver);
-  c.momentum_solver = parse_linear_solver(gas.optional_child("momentum_solver"), c.momentum_solver);
+  const ConfigReader pressure = gas.optional_child("pressure_solver");
+  c.pressure_solver = parse_linear_solver(pressure, c.pressure_solver);
+  c.pressure_preconditioner = pressure.choice("preconditioner", {"multigrid", "zline"}, "multigrid") == "zline"
+                                  ? PressurePreconditioner::zline
+                                  : PressurePreconditioner::multigrid;
+  pressure.reject_unknown_keys();
+  const ConfigReader momentum = gas.optional_child("momentum_solver");
+  c.momentum_solver = parse_linear_solver(momentum, c.momentum_solver);
+  momentum.reject_unknown_keys();
   c.eps_min = gas.in_range("eps_min", 0.0, false, 1.0, true, c.eps_min);
 
   const ConfigReader diagnostics = gas.optional_child("diagnostics");

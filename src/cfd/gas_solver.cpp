@@ -49,6 +49,7 @@ GasSolver::GasSolver(const GasConfig& config, const Vec3& box_m, const Vec3& gra
   eps_.assign(n, 1.0);
   p_.assign(n, 0.0);
   p_prev_.assign(n, 0.0);
+  div_.assign(n, 0.0);
   beta_particles_.assign(n, 0.0);
   beta_total_.assign(n, 0.0);
   zone_linear_.assign(n, 0.0);
@@ -119,6 +120,15 @@ void GasSolver::set_void_fraction(const std::vector<double>& eps) {
   }
   apply_porous_zone();
   clamped_cells_ = clamped;
+}
+
+void GasSolver::initialise_void_fraction(const std::vector<double>& eps) {
+  set_void_fraction(eps);
+  eps_old_ = eps_;
+  prepare_faces(false);
+  std::fill(u_.begin(), u_.end(), 0.0);
+  std::fill(v_.begin(), v_.end(), 0.0);
+  for (std::size_t f = 0; f < w_.size(); ++f) w_[f] = config_.inlet_velocity_m_s / eps_face_[2][f];
 }
 
 void GasSolver::set_particle_coupling(const std::vector<double>& beta, const CellVectorField& vp,
@@ -223,7 +233,30 @@ void GasSolver::assemble_momentum(double dt, bool steady, double alpha) {
   const bool no_slip = config_.side_walls == SideWalls::no_slip;
   const double inv_dt = steady ? 0.0 : 1.0 / dt;
   const FaceDims fd[3] = {FaceDims(g, 0), FaceDims(g, 1), FaceDims(g, 2)};
-  for (int c = 0; c < 3; ++c) std::copy(vel(c).begin(), vel(c).end(), vel_old_[c].begin());
+  for (int c = 0; c < 3; ++c) {
+    const std::vector<double>& uc = vel(c);
+    std::vector<double>& uo = vel_old_[c];
+    std::vector<double>& phi = work_[c];  // superficial velocity eps_old v of the start of the step
+    const std::vector<double>& efo = eps_face_old_[c];
+    const std::size_t nf = uc.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t F = 0; F < nf; ++F) {
+      uo[F] = uc[F];
+      phi[F] = efo[F] * uc[F];
+    }
+  }
+  // div v at the cell centres, for the -(2/3) mu div v I part of tau_f.
+  {
+    const double ihx = 1.0 / g.dx_m, ihy = 1.0 / g.dy_m, ihz = 1.0 / g.dz_m;
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          div_[g.cell(i, j, k)] = (u_[g.xface(i + 1, j, k)] - u_[g.xface(i, j, k)]) * ihx +
+                                  (v_[g.yface(i, j + 1, k)] - v_[g.yface(i, j, k)]) * ihy +
+                                  (w_[g.zface(i, j, k + 1)] - w_[g.zface(i, j, k)]) * ihz;
+        }
+  }
   const double* cell_bvp[3] = {beta_vp_.x.data(), beta_vp_.y.data(), beta_vp_.z.data()};
   const double* cell_src[3] = {source_.x.data(), source_.y.data(), source_.z.data()};
 
@@ -256,23 +289,30 @@ void GasSolver::assemble_momentum(double dt, bool steady, double alpha) {
           const std::size_t cl = g.cell(lo[0], lo[1], lo[2]);
           const std::size_t ch = has_high ? g.cell(i, j, k) : cl;
           double sum_nb = 0.0, boundary = 0.0;
+          // Explicit part of div(eps tau_f): div(eps mu (grad v)^T) - (2/3) grad(eps mu div v),
+          // from the velocities of the start of the step. It vanishes for uniform eps and
+          // divergence-free flow; the implicit part is div(eps mu grad v) below.
+          double stress = 0.0;
+          const double ihc = 1.0 / h[c];
+          if (has_high) stress -= (2.0 / 3.0) * mu * (eps_[ch] * div_[ch] - eps_[cl] * div_[cl]) * ihc;
           for (int d = 0; d < 3; ++d) {
             const double ih = 1.0 / h[d], ih2 = ih * ih;
             double phi_lo, phi_hi, eps_lo, eps_hi;
             bool nb_lo, nb_hi;
             if (d == c) {
               // Control-volume faces at the centres of the two cells: mean of the face fluxes.
-              const double* phic = vel_old_[c].data();
-              const double* eoc = efo.data();
-              phi_lo = 0.5 * (eoc[F - f.stride[c]] * phic[F - f.stride[c]] + eoc[F] * phic[F]);
+              const double* phic = work_[c].data();
+              phi_lo = 0.5 * (phic[F - f.stride[c]] + phic[F]);
               eps_lo = eps_[cl];
               nb_lo = true;
               if (has_high) {
-                phi_hi = 0.5 * (eoc[F] * phic[F] + eoc[F + f.stride[c]] * phic[F + f.stride[c]]);
+                phi_hi = 0.5 * (phic[F] + phic[F + f.stride[c]]);
                 eps_hi = eps_[ch];
                 nb_hi = true;
+                const double* vc = uc.data();
+                stress += mu * (eps_hi * (vc[F + f.stride[c]] - vc[F]) - eps_lo * (vc[F] - vc[F - f.stride[c]])) * ihc * ih;
               } else {
-                phi_hi = eoc[F] * phic[F];
+                phi_hi = phic[F];
                 eps_hi = eps_[cl];
                 nb_hi = false;
               }
@@ -280,17 +320,19 @@ void GasSolver::assemble_momentum(double dt, bool steady, double alpha) {
               // Control-volume faces on the cell edges: mean flux of component d over the cells
               // on either side of the face.
               const FaceDims& fdd = fd[d];
-              const double* phid = vel_old_[d].data();
-              const double* eod = eps_face_old_[d].data();
+              const double* phid = work_[d].data();
               const std::size_t dl = fdd.index(lo[0], lo[1], lo[2]);
               const std::size_t dh = has_high ? fdd.index(i, j, k) : dl;
               const std::size_t sd = fdd.stride[d];
-              phi_lo = 0.5 * (eod[dl] * phid[dl] + eod[dh] * phid[dh]);
-              phi_hi = 0.5 * (eod[dl + sd] * phid[dl + sd] + eod[dh + sd] * phid[dh + sd]);
+              phi_lo = 0.5 * (phid[dl] + phid[dh]);
+              phi_hi = 0.5 * (phid[dl + sd] + phid[dh + sd]);
               nb_lo = idx[d] > 0;
               nb_hi = idx[d] < f.m[d] - 1;
               eps_lo = nb_lo ? 0.5 * (ef[F] + ef[F - f.stride[d]]) : ef[F];
               eps_hi = nb_hi ? 0.5 * (ef[F] + ef[F + f.stride[d]]) : ef[F];
+              // d(eps mu dv_d/dx_c)/dx_d on the edges; on a wall edge v_d = 0 on both sides.
+              const double* vd = vel_old_[d].data();
+              stress += mu * (eps_hi * (vd[dh + sd] - vd[dl + sd]) - eps_lo * (vd[dh] - vd[dl])) * ihc * ih;
             }
             if (nb_lo) {
               const double a = eps_lo * mu * ih2 + rho * std::max(phi_lo, 0.0) * ih;
@@ -315,7 +357,7 @@ void GasSolver::assemble_momentum(double dt, bool steady, double alpha) {
           const double beta = 0.5 * (beta_total_[cl] + beta_total_[ch]);
           double ap = sum_nb + boundary + beta + rho * efo[F] * inv_dt;
           double b = 0.5 * (cell_bvp[c][cl] + cell_bvp[c][ch]) + 0.5 * (cell_src[c][cl] + cell_src[c][ch]) +
-                     ef[F] * rho * gravity_[c] + rho * efo[F] * uc[F] * inv_dt;
+                     ef[F] * rho * gravity_[c] + rho * efo[F] * uc[F] * inv_dt + stress;
           if (alpha < 1.0) {
             ap /= alpha;
             b += (1.0 - alpha) * ap * uc[F];
@@ -341,16 +383,60 @@ double GasSolver::face_gradient(int c, int i, int j, int k, const std::vector<do
   return (config_.outlet_pressure_pa - pl) / (0.5 * h[c]);  // outlet face, p fixed at z = Lz
 }
 
-void GasSolver::add_pressure_gradient_to_rhs(int c) {
-  const FaceDims f(grid_, c);
-  Stencil7& A = mom_[c];
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < f.m[2]; ++k)
-    for (int j = 0; j < f.m[1]; ++j)
-      for (int i = 0; i < f.m[0]; ++i) {
-        const std::size_t F = f.index(i, j, k);
-        A.b[F] = rhs0_[c][F] - eps_face_[c][F] * face_gradient(c, i, j, k, p_);
+// Face pressure gradients of component c, into grad (fixed faces: 0). Written per component so
+// the inner loops are branch-free.
+void GasSolver::face_gradients(int c, const std::vector<double>& p, std::vector<double>& grad) const {
+  const MacGrid& g = grid_;
+  const FaceDims f(g, c);
+  const double* ps = p.data();
+  double* gr = grad.data();
+  if (c == 0) {
+    const double ih = 1.0 / g.dx_m;
+#pragma omp parallel for collapse(2) schedule(static)
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j) {
+        const std::size_t F = f.index(0, j, k), C = g.cell(0, j, k);
+        gr[F] = 0.0;
+        gr[F + g.nx] = 0.0;
+        for (int i = 1; i < g.nx; ++i) gr[F + i] = (ps[C + i] - ps[C + i - 1]) * ih;
       }
+  } else if (c == 1) {
+    const double ih = 1.0 / g.dy_m;
+#pragma omp parallel for collapse(2) schedule(static)
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j <= g.ny; ++j) {
+        const std::size_t F = f.index(0, j, k);
+        if (j == 0 || j == g.ny) {
+          for (int i = 0; i < g.nx; ++i) gr[F + i] = 0.0;
+          continue;
+        }
+        const std::size_t C = g.cell(0, j, k), S = g.cell(0, j - 1, k);
+        for (int i = 0; i < g.nx; ++i) gr[F + i] = (ps[C + i] - ps[S + i]) * ih;
+      }
+  } else {
+    const double ih = 1.0 / g.dz_m;
+    const std::size_t layer = static_cast<std::size_t>(g.nx) * g.ny;
+    const std::size_t nf = f.count();
+#pragma omp parallel for schedule(static)
+    for (std::size_t F = 0; F < nf; ++F) {
+      if (F < layer) {
+        gr[F] = 0.0;  // inlet
+      } else if (F >= layer * static_cast<std::size_t>(g.nz)) {
+        gr[F] = (config_.outlet_pressure_pa - ps[F - layer]) * 2.0 * ih;  // outlet, half a cell
+      } else {
+        gr[F] = (ps[F] - ps[F - layer]) * ih;  // z-face index = index of the cell above
+      }
+    }
+  }
+}
+
+void GasSolver::add_pressure_gradient_to_rhs(int c) {
+  std::vector<double>& grad = hbya_[c];  // free as scratch until compute_hbya
+  face_gradients(c, p_, grad);
+  Stencil7& A = mom_[c];
+  const std::size_t nf = grad.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t F = 0; F < nf; ++F) A.b[F] = rhs0_[c][F] - eps_face_[c][F] * grad[F];
 }
 
 void GasSolver::solve_momentum(GasStepDiagnostics& d) {
@@ -415,7 +501,11 @@ void GasSolver::assemble_pressure_matrix() {
         P.at[c] = at;
         P.ap[c] = aw + ae + as + an + ab + at + out;
       }
-  pressure_cg_.factorize(P);
+  if (config_.pressure_preconditioner == PressurePreconditioner::multigrid) {
+    pressure_mg_.factorize(P);
+  } else {
+    pressure_zline_.factorize(P);
+  }
 }
 
 void GasSolver::assemble_pressure_rhs(double dt, bool steady) {
@@ -443,7 +533,10 @@ void GasSolver::assemble_pressure_rhs(double dt, bool steady) {
 }
 
 void GasSolver::solve_pressure(GasStepDiagnostics& d, const char* stage) {
-  const SolveStats s = pressure_cg_.solve(pres_, p_, config_.pressure_solver.tolerance, config_.pressure_solver.max_iterations);
+  const LinearSolverConfig& ps = config_.pressure_solver;
+  const SolveStats s = config_.pressure_preconditioner == PressurePreconditioner::multigrid
+                           ? pressure_mg_.solve(pres_, p_, ps.tolerance, ps.max_iterations)
+                           : pressure_zline_.solve(pres_, p_, ps.tolerance, ps.max_iterations);
   d.pressure_solves += 1;
   d.pressure_iterations += s.iterations;
   d.max_pressure_iterations = std::max(d.max_pressure_iterations, s.iterations);
@@ -458,15 +551,12 @@ void GasSolver::solve_pressure(GasStepDiagnostics& d, const char* stage) {
 
 void GasSolver::correct_velocities(const std::vector<double>& p) {
   for (int c = 0; c < 3; ++c) {
-    const FaceDims f(grid_, c);
+    std::vector<double>& grad = work_[c];
+    face_gradients(c, p, grad);
     std::vector<double>& uc = vel(c);
+    const std::size_t nf = uc.size();
 #pragma omp parallel for schedule(static)
-    for (int k = 0; k < f.m[2]; ++k)
-      for (int j = 0; j < f.m[1]; ++j)
-        for (int i = 0; i < f.m[0]; ++i) {
-          const std::size_t F = f.index(i, j, k);
-          uc[F] = hbya_[c][F] - dcoef_[c][F] * face_gradient(c, i, j, k, p);
-        }
+    for (std::size_t F = 0; F < nf; ++F) uc[F] = hbya_[c][F] - dcoef_[c][F] * grad[F];
   }
 }
 

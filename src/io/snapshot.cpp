@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fluidbed/cfd/gas_output.hpp"
 #include "fluidbed/io/atomic_file.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
 #include "fluidbed/version.hpp"
@@ -30,8 +31,7 @@ void check_finite(const std::vector<double>& values, const std::string& file, co
 
 }  // namespace
 
-void write_snapshot(const std::filesystem::path& file, const ParticleState& p, const Spherocylinder& shape,
-                    const SnapshotMetadata& metadata) {
+void write_snapshot(const std::filesystem::path& file, const SnapshotContent& content, const SnapshotMetadata& metadata) {
   AtomicFile out(file);
   {
     h5::Handle f = h5::create_file(out.temporary_path());
@@ -42,6 +42,17 @@ void write_snapshot(const std::filesystem::path& file, const ParticleState& p, c
     h5::write_attribute(f.id(), "fluidbed_version", std::string(kVersion));
     h5::write_attribute(f.id(), "git_commit", std::string(kGitCommit));
     h5::write_attribute(f.id(), "config", metadata.config_json);
+    if (content.gas) {
+      h5::Handle g = h5::create_group(f.id(), "gas");
+      write_gas_fields(g.id(), *content.gas);
+    }
+    if (!content.particles) {
+      f.reset();
+      out.commit();
+      return;
+    }
+    const ParticleState& p = *content.particles;
+    const Spherocylinder& shape = *content.shape;
 
     h5::Handle s = h5::create_group(f.id(), "shape");
     h5::write_attribute(s.id(), "radius", shape.radius_m);
@@ -81,6 +92,9 @@ void write_snapshot(const std::filesystem::path& file, const ParticleState& p, c
     h5::write_doubles(g.id(), "angular_velocity", omega.data(), {n, 3});
     h5::write_doubles(g.id(), "angular_momentum", flatten(p.angular_momentum).data(), {n, 3});
     h5::write_doubles(g.id(), "force", flatten(p.force).data(), {n, 3});
+    if (content.hydrodynamic_force) {
+      h5::write_doubles(g.id(), "hydrodynamic_force", flatten(*content.hydrodynamic_force).data(), {n, 3});
+    }
   }  // every handle closed, the file flushed, before it is renamed into place
   out.commit();
 }

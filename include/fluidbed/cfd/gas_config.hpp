@@ -11,6 +11,7 @@ namespace fluidbed {
 
 enum class SideWalls { no_slip, free_slip };
 enum class GasAlgorithm { piso, simple };
+enum class PressurePreconditioner { multigrid, zline };
 
 // A fixed porous region (a box) for gas-only runs and tests: inside it eps_f is fixed and the gas
 // feels a sink  -(linear + quadratic |v_f|) v_f  per unit volume.
@@ -48,7 +49,8 @@ struct GasConfig {
   int piso_correctors = 2;
   bool momentum_predictor = true;
   SimpleConfig simple;
-  LinearSolverConfig pressure_solver{1e-8, 500};
+  LinearSolverConfig pressure_solver{1e-6, 200};
+  PressurePreconditioner pressure_preconditioner = PressurePreconditioner::multigrid;
   LinearSolverConfig momentum_solver{1e-8, 200};
   double eps_min = 0.3;
   // Heights [z_low, z_high] of the reported pressure drop p(z_low) - p(z_high); absent: the

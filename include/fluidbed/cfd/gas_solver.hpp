@@ -70,6 +70,10 @@ class GasSolver {
   // Per cell: beta (kg/m^3/s, >= 0) of the drag sink beta (v_f - v_p), treated semi-implicitly;
   // the particle velocity v_p (m/s); an explicit momentum source (N/m^3, e.g. minus the lift per
   // volume). Cell values are averaged onto the faces where the velocity components live.
+  // Initial condition: eps_f of t = 0 (no d eps/dt on the first step), with the plug flow
+  // v_z = U/eps_f and zero horizontal velocity.
+  void initialise_void_fraction(const std::vector<double>& eps);
+
   void set_particle_coupling(const std::vector<double>& beta_kg_m3_s, const CellVectorField& particle_velocity_m_s,
                              const CellVectorField& source_n_m3);
   void clear_particle_coupling();
@@ -100,6 +104,7 @@ class GasSolver {
 
  private:
   double face_gradient(int c, int i, int j, int k, const std::vector<double>& p) const;
+  void face_gradients(int c, const std::vector<double>& p, std::vector<double>& grad) const;
   void prepare_faces(bool steady);
   void assemble_momentum(double dt_s, bool steady, double relaxation);
   void add_pressure_gradient_to_rhs(int component);
@@ -121,7 +126,7 @@ class GasSolver {
   long steps_ = 0;
 
   // Cell fields
-  std::vector<double> eps_, eps_old_, p_, p_prev_;
+  std::vector<double> eps_, eps_old_, p_, p_prev_, div_;
   std::vector<double> beta_particles_, beta_total_, zone_linear_, zone_quadratic_;
   std::vector<unsigned char> in_zone_;
   CellVectorField beta_vp_, source_;
@@ -140,7 +145,8 @@ class GasSolver {
   std::vector<double> work_[3];
   Stencil7 mom_[3];
   Stencil7 pres_;
-  ZLineCg pressure_cg_;
+  ZLineCg pressure_zline_;
+  MultigridCg pressure_mg_;
   JacobiBicgstab momentum_solver_;
 };
 

@@ -20,11 +20,21 @@ struct Stencil7 {
   }
   // y = A x on the rows of one x-line (j,k). Not parallel itself: callers split the lines.
   void apply_line(const double* x, double* y, int j, int k) const;
+  // y = A x on the rows of one z-plane k. Interior planes run as one flat, vectorised loop: the
+  // coefficients that point out of the box are zero, so reading the wrapped-around neighbour
+  // (always inside the array there) changes nothing.
+  void apply_plane(const double* x, double* y, int k) const;
   // y = A x, OpenMP-parallel.
   void apply(const double* x, double* y) const;
+  // r = b - A x, OpenMP-parallel.
+  void residual(const double* b, const double* x, double* r) const;
+  // One Gauss-Seidel half-sweep over the cells with (i+j+k) % 2 == color; cells of one colour do
+  // not couple, so the half-sweep is parallel and its result independent of the thread count.
+  void gauss_seidel_color(const double* b, double* x, int color) const;
 
  private:
   std::vector<double> zeros_;  // stands in for the missing neighbour line at the box edges
+  std::vector<unsigned char> red_;  // 1 where (i+j+k) % 2 == 0
 };
 
 struct SolveStats {
@@ -45,6 +55,35 @@ class ZLineCg {
  private:
   void precondition_slab(const Stencil7& a, int j, const double* r, double* z) const;
   std::vector<double> cp_, inv_, r_, z_, p_, q_, partial_;
+};
+
+// Conjugate gradients preconditioned by one geometric multigrid V-cycle: cells aggregated 2x2x2
+// (any size: an odd last cell stays alone) down to a single cell, Galerkin coarse operators
+// (P^T A P with piecewise-constant P, so variable coefficients are inherited exactly and every
+// level stays SPD), symmetric red-black Gauss-Seidel smoothing (red-black before, black-red after),
+// which keeps the preconditioner symmetric as CG needs. Iteration counts are nearly independent of
+// the grid size, unlike any single-level preconditioner.
+class MultigridCg {
+ public:
+  void factorize(const Stencil7& a);
+  SolveStats solve(const Stencil7& a, std::vector<double>& x, double tolerance, int max_iterations);
+  int levels() const { return static_cast<int>(levels_.size()) + 1; }
+
+ private:
+  struct Level {
+    Stencil7 a;
+    std::vector<double> x, b, r;
+  };
+  void vcycle(const Stencil7& fine, const double* b, double* x, std::vector<double>& r_fine, std::size_t level);
+  // Over-correction of the piecewise-constant coarse correction, which on its own undershoots
+  // smooth errors (it halves the iteration count; CG keeps any remaining misfit harmless).
+  double coarse_scale_ = 1.7;
+ public:
+  void set_coarse_scale(double s) { coarse_scale_ = s; }
+
+ private:
+  std::vector<Level> levels_;  // coarse levels; the fine level is the caller's matrix
+  std::vector<double> r_, z_, p_, q_, rl_;
 };
 
 // BiCGSTAB with point-Jacobi preconditioning, for the (non-symmetric, upwinded) momentum systems.

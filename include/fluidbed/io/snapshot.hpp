@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "fluidbed/dem/particle_state.hpp"
 #include "fluidbed/shape.hpp"
@@ -19,8 +20,21 @@ struct SnapshotMetadata {
   std::string config_json;  // the full config of the run that wrote it
 };
 
-void write_snapshot(const std::filesystem::path& file, const ParticleState& particles,
-                    const Spherocylinder& shape, const SnapshotMetadata& metadata);
+class GasSolver;
+
+// What a snapshot holds; absent parts are left out of the file.
+struct SnapshotContent {
+  const ParticleState* particles = nullptr;  // with shape; nullptr in gas-only runs
+  const Spherocylinder* shape = nullptr;
+  const std::vector<Vec3>* hydrodynamic_force = nullptr;  // N per particle (drag + lift + pressure)
+  const GasSolver* gas = nullptr;                          // gas fields in group /gas
+};
+
+void write_snapshot(const std::filesystem::path& file, const SnapshotContent& content, const SnapshotMetadata& metadata);
+inline void write_snapshot(const std::filesystem::path& file, const ParticleState& particles,
+                           const Spherocylinder& shape, const SnapshotMetadata& metadata) {
+  write_snapshot(file, SnapshotContent{&particles, &shape, nullptr, nullptr}, metadata);
+}
 
 struct Snapshot {
   ParticleState particles;
