@@ -4,6 +4,12 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include <cmath>
+#include <cstring>
+#include <iomanip>
+#include <optional>
+
+#include "fluidbed/closures/particle_fluid_force.hpp"
 #include "fluidbed/config.hpp"
 #include "fluidbed/io/progress.hpp"
 #include "fluidbed/simulation.hpp"
@@ -32,6 +38,65 @@ int run_command(const std::string& config_path, int threads, const std::string& 
   return 0;
 }
 
+// What each lift model does for the configured particle, before a day is spent on a run.
+int closures_command(double reynolds, double void_fraction, std::vector<double> alphas_deg, bool csv,
+                     const std::string& config_path) {
+  using namespace fluidbed;
+  Spherocylinder shape = Spherocylinder::from_length_width(0.012, 0.003, 1297.0);
+  closures::FluidProperties fluid;
+  closures::ForceModel model;
+  if (!config_path.empty()) {
+    const Config config = load_config(config_path);
+    if (!config.has_particles) throw ConfigError("config: " + config_path + " has no particles");
+    shape = config.shape;
+    fluid = {config.gas.density_kg_m3, config.gas.viscosity_pa_s};
+    model = config.coupling.force_model;
+  }
+  if (alphas_deg.empty()) {
+    for (int a = 0; a <= 90; a += 5) alphas_deg.push_back(a);
+  }
+  const double d = shape.volume_equivalent_diameter();
+  const double speed = reynolds * fluid.viscosity_pa_s / (void_fraction * fluid.density_kg_m3 * d);
+  const char* columns[] = {"alpha_deg", "C_D", "chi", "C_L_hoerner", "C_L_zastawny", "F_drag_N", "F_lift_hoerner_N",
+                           "F_lift_zastawny_N", "F_lift_zastawny_difelice_N"};
+  if (!csv) {
+    std::cout << "particle: length " << shape.total_length() << " m, width " << shape.width() << " m, d_p " << d
+              << " m, Phi " << shape.sphericity() << "; gas rho " << fluid.density_kg_m3 << " kg/m3, mu "
+              << fluid.viscosity_pa_s << " Pa s\nRe_p " << reynolds << ", eps_f " << void_fraction << " -> slip "
+              << speed << " m/s; drag voidage factor eps^(" << model.voidage_exponent_offset << " - chi)\n";
+  }
+  auto column_width = [&](std::size_t c) { return static_cast<int>(std::max<std::size_t>(12, std::strlen(columns[c]) + 2)); };
+  for (std::size_t c = 0; c < std::size(columns); ++c) {
+    if (csv) std::cout << (c ? "," : "") << columns[c];
+    else std::cout << std::setw(column_width(c)) << columns[c];
+  }
+  std::cout << "\n";
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  for (double alpha : alphas_deg) {
+    // Slip along z, axis tilted by alpha from it.
+    const Vec3 slip(0, 0, speed);
+    // Exactly along / across at 0 and 90 deg (cos(90 deg) is 6e-17 in floating point).
+    const Vec3 axis(alpha == 0.0 ? 0.0 : std::sin(alpha * kDeg), 0.0, alpha == 90.0 ? 0.0 : std::cos(alpha * kDeg));
+    auto with_lift = [&](closures::LiftModel lift) {
+      closures::ForceModel m = model;
+      m.lift = lift;
+      return closures::particle_fluid_force(slip, axis, void_fraction, shape, fluid, m);
+    };
+    const auto hoerner = with_lift(closures::LiftModel::Hoerner);
+    const auto zastawny = with_lift(closures::LiftModel::Zastawny);
+    const auto zastawny_df = with_lift(closures::LiftModel::ZastawnyDiFelice);
+    const double values[] = {alpha, hoerner.drag_coefficient, hoerner.chi, hoerner.lift_coefficient,
+                             zastawny.lift_coefficient, hoerner.drag(slip).norm(), hoerner.lift.norm(),
+                             zastawny.lift.norm(), zastawny_df.lift.norm()};
+    for (std::size_t c = 0; c < std::size(values); ++c) {
+      if (csv) std::cout << (c ? "," : "") << std::setprecision(8) << values[c];
+      else std::cout << std::setw(column_width(c)) << std::setprecision(6) << values[c];
+    }
+    std::cout << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -47,9 +112,25 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   run->add_option("--output", output_dir, "Output folder (overrides output.dir in the config)");
 
+  double reynolds = 0.0, void_fraction = 1.0;
+  std::vector<double> alphas;
+  bool csv = false;
+  std::string closures_config;
+  CLI::App* closures_cmd = app.add_subcommand(
+      "closures", "Print drag and lift coefficients and forces per angle of attack for the configured particle");
+  closures_cmd->add_option("--re", reynolds, "Particle Reynolds number eps rho d_p |v_rel| / mu")
+      ->required()->check(CLI::PositiveNumber);
+  closures_cmd->add_option("--eps", void_fraction, "Void fraction eps_f (default 1)")->check(CLI::Range(1e-6, 1.0));
+  closures_cmd->add_option("--alpha", alphas, "Angles between axis and slip, degrees (default 0, 5, ..., 90)")
+      ->check(CLI::Range(0.0, 90.0));
+  closures_cmd->add_flag("--csv", csv, "Comma-separated output");
+  closures_cmd->add_option("--config", closures_config, "Take particle, gas and closure settings from this config")
+      ->check(CLI::ExistingFile);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run->parsed()) return run_command(config_path, threads, output_dir);
+    if (closures_cmd->parsed()) return closures_command(reynolds, void_fraction, alphas, csv, closures_config);
   } catch (const fluidbed::ConfigError& e) {
     std::cerr << "fluidbed: error: " << e.what() << "\n";
     return 2;

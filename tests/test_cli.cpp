@@ -158,6 +158,20 @@ TEST_F(CliTest, ParticleOutsideTheBox) {
                         "particle 0 at (0.05, 0.05, 0.2) m reaches outside the box [0, (0.1, 0.1, 0.1)] m");
 }
 
+// The closures table reproduces MODEL.md's check values (Re 688, alpha 45: C_D 1.07753,
+// C_L zastawny 0.58244, hoerner 0.38096).
+TEST_F(CliTest, ClosuresTablePrintsTheCheckValues) {
+  const Result r = run_fluidbed("closures --re 688 --alpha 45 --csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("alpha_deg,C_D,chi,C_L_hoerner,C_L_zastawny,F_drag_N"), 0u) << r.output;
+  EXPECT_NE(r.output.find("45,1.07752"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(",0.38096"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(",0.58243"), std::string::npos) << r.output;
+  const Result table = run_fluidbed("closures --re 100");
+  EXPECT_EQ(std::count(table.output.begin(), table.output.end(), '\n'), 3 + 19) << table.output;
+  EXPECT_NE(run_fluidbed("closures --re -1").exit_code, 0);
+}
+
 TEST_F(CliTest, MissingConfigFile) {
   const Result r = run_fluidbed("run /no/such/config.json");
   EXPECT_NE(r.exit_code, 0);

@@ -75,9 +75,8 @@ TEST(Closures, LiftVanishesWhereItsDirectionIsUndefined) {
   EXPECT_EQ(lift_direction(Vec3::UnitX(), Vec3(0, 0, 1)), Vec3::Zero());   // perpendicular
   EXPECT_EQ(lift_direction(Vec3::UnitX(), Vec3::Zero()), Vec3::Zero());    // no slip
   EXPECT_EQ(zastawny_lift_coefficient(100, 0.0, kZastawnyAspectRatio4), 0.0);
-  // cos(90 deg) is 6e-17 in floating point; the coefficient goes to zero smoothly there.
-  EXPECT_LT(std::abs(zastawny_lift_coefficient(100, 90 * kDeg, kZastawnyAspectRatio4)), 1e-10);
-  EXPECT_NEAR(hoerner_lift_coefficient(1.0, 90 * kDeg), 0.0, 1e-16);
+  EXPECT_EQ(zastawny_lift_coefficient(100, 90 * kDeg, kZastawnyAspectRatio4), 0.0);
+  EXPECT_EQ(hoerner_lift_coefficient(1.0, 90 * kDeg), 0.0);
 }
 
 TEST(Closures, VoidageFactorUsesTheNamedExponent) {

@@ -15,17 +15,23 @@ using ZastawnyCoefficients = std::array<double, 10>;
 inline constexpr ZastawnyCoefficients kZastawnyAspectRatio4 = {1.884,    0.1324,   0.001668, -0.8159, 0.8562,
                                                                0.003624, 0.6598,   -0.2621,  0.8021,  0.04384};
 
+// cos(pi/2) is 6e-17 in floating point; across the axis the lift is exactly zero.
+inline double cos_of_angle_of_attack(double alpha_rad) {
+  const double c = std::cos(alpha_rad);
+  return c < 1e-15 ? 0.0 : c;
+}
+
 // Hoerner (1965): C_L = C_D sin^2(alpha) cos(alpha), with C_D from Eq. 9 at the same alpha.
 inline double hoerner_lift_coefficient(double drag_coefficient, double alpha_rad) {
   const double s = std::sin(alpha_rad);
-  return drag_coefficient * s * s * std::cos(alpha_rad);
+  return drag_coefficient * s * s * cos_of_angle_of_attack(alpha_rad);
 }
 
 // Zastawny fit: (b1/Re^b2 + b3/Re^b4) sin(alpha)^(b5 + b6 Re^b7) cos(alpha)^(b8 + b9 Re^b10).
 // Zero at alpha = 0 and 90 deg (no lift along or across the axis), where a negative exponent
 // would otherwise divide by zero.
 inline double zastawny_lift_coefficient(double reynolds, double alpha_rad, const ZastawnyCoefficients& b) {
-  const double s = std::sin(alpha_rad), c = std::cos(alpha_rad);
+  const double s = std::sin(alpha_rad), c = cos_of_angle_of_attack(alpha_rad);
   if (s <= 0.0 || c <= 0.0) return 0.0;
   const double re = reynolds;
   return (b[0] / std::pow(re, b[1]) + b[2] / std::pow(re, b[3])) * std::pow(s, b[4] + b[5] * std::pow(re, b[6])) *
