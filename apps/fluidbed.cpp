@@ -17,9 +17,13 @@
 
 namespace {
 
-int run_command(const std::string& config_path, int threads, const std::string& output_dir) {
+int run_command(const std::string& config_path, int threads, const std::string& output_dir, double end_time) {
   using namespace fluidbed;
-  const Config config = load_config(config_path);
+  Config config = load_config(config_path);
+  if (end_time >= 0.0) {
+    config.end_time_s = end_time;
+    config.source["time"]["end"] = end_time;  // the config stored with the output says what ran
+  }
   if (threads > 0) omp_set_num_threads(threads);
   RunOptions options;
   if (!output_dir.empty()) options.output_dir = output_dir;
@@ -28,12 +32,20 @@ int run_command(const std::string& config_path, int threads, const std::string& 
   std::cout << "fluidbed " << kVersion << " (" << kGitCommit << "), " << omp_get_max_threads()
             << " thread(s), config " << config_path << "\n";
   const RunSummary s = run_simulation(config, options);
-  std::cout << "done: " << s.steps << " DEM steps, " << s.simulated_time_s << " s simulated in " << s.wall_time_s
+  std::cout << "done: " << s.steps << (config.gas.enabled ? " CFD steps, " : " DEM steps, ") << s.simulated_time_s << " s simulated in " << s.wall_time_s
             << " s wall";
   if (s.wall_time_s > 0 && s.steps > 0) std::cout << " (" << static_cast<double>(s.steps) / s.wall_time_s << " steps/s)";
-  std::cout << "\nbed height " << s.bed.height_m << " m, deepest overlap " << s.max_overlap_m << " m ("
-            << 100.0 * s.max_overlap_m / config.shape.width() << " % of the width)";
-  if (s.bed.outside_box > 0) std::cout << ", " << s.bed.outside_box << " particle(s) reaching outside the box";
+  if (config.has_particles) {
+    std::cout << "\nbed height " << s.bed.height_m << " m, deepest overlap " << s.max_overlap_m << " m ("
+              << 100.0 * s.max_overlap_m / config.shape.width() << " % of the width)";
+    if (s.bed.outside_box > 0) std::cout << ", " << s.bed.outside_box << " particle(s) reaching outside the box";
+  }
+  if (config.gas.enabled && s.steps > 0) {
+    std::cout << "\ngas: pressure drop " << s.last_gas_step.pressure_drop_pa << " Pa, "
+              << static_cast<double>(s.pressure_iterations) / static_cast<double>(s.steps)
+              << " pressure iterations per step, CFL " << s.last_gas_step.cfl << ", clamped cells "
+              << s.last_gas_step.clamped_cells;
+  }
   std::cout << "\noutput: " << s.output_dir.string() << "\n";
   return 0;
 }
@@ -111,6 +123,9 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::PositiveNumber);
   run->add_option("--output", output_dir, "Output folder (overrides output.dir in the config)");
+  double end_time = -1.0;
+  run->add_option("--end", end_time, "Simulated end time, s (overrides time.end in the config)")
+      ->check(CLI::NonNegativeNumber);
 
   double reynolds = 0.0, void_fraction = 1.0;
   std::vector<double> alphas;
@@ -129,7 +144,7 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run->parsed()) return run_command(config_path, threads, output_dir);
+    if (run->parsed()) return run_command(config_path, threads, output_dir, end_time);
     if (closures_cmd->parsed()) return closures_command(reynolds, void_fraction, alphas, csv, closures_config);
   } catch (const fluidbed::ConfigError& e) {
     std::cerr << "fluidbed: error: " << e.what() << "\n";

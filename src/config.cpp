@@ -142,6 +142,7 @@ Config parse_config(const nlohmann::json& j, const std::string& default_output_d
     }
     config.initial = parse_initial(particles.optional_child("initial"), config.box_m, config.shape,
                                    config.gravity_m_s2);
+    config.frozen_particles = particles.boolean("frozen", false);
     particles.reject_unknown_keys();
 
     const ConfigReader dem = root.optional_child("dem");

@@ -167,7 +167,7 @@ class TimeSeries {
  public:
   explicit TimeSeries(bool gas) : gas_(gas) {}
   void add(double t, const ParticleState* p, const Spherocylinder& shape, const DemSolver* dem,
-           const GasStepDiagnostics* d, double gas_kinetic_energy) {
+           const GasStepDiagnostics* d, double gas_kinetic_energy, double inlet_velocity) {
     std::ostringstream row;
     row.precision(9);
     row << t;
@@ -179,7 +179,7 @@ class TimeSeries {
       row << ",,,";
     }
     if (gas_ && d) {
-      row << "," << d->pressure_drop_pa << "," << d->mass_imbalance_max << "," << d->mass_imbalance_global << ","
+      row << "," << inlet_velocity << "," << d->pressure_drop_pa << "," << d->mass_imbalance_max << "," << d->mass_imbalance_global << ","
           << d->clamped_cells << "," << d->pressure_iterations << "," << d->cfl << "," << gas_kinetic_energy;
     }
     rows_ += row.str() + "\n";
@@ -187,7 +187,7 @@ class TimeSeries {
   void write(const std::filesystem::path& file) const {
     std::string header = "time_s,bed_height_m,particle_kinetic_energy_J,max_overlap_m";
     if (gas_) {
-      header += ",pressure_drop_pa,mass_imbalance_max,mass_imbalance_global,clamped_cells,pressure_iterations,cfl,"
+      header += ",inlet_velocity_m_s,pressure_drop_pa,mass_imbalance_max,mass_imbalance_global,clamped_cells,pressure_iterations,cfl,"
                 "gas_kinetic_energy_J";
     }
     write_text_file_atomically(file, header + "\n" + rows_);
@@ -280,6 +280,10 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   std::int64_t snapshot_index = 0;
   for (std::int64_t step = 1; step <= steps; ++step) {
     if (gas) {
+      if (config.gas.inlet_ramp_time_s > 0.0) {
+        const double ramp = std::min(1.0, static_cast<double>(step) * dt / config.gas.inlet_ramp_time_s);
+        gas->set_inlet_velocity(ramp * config.gas.inlet_velocity_m_s);
+      }
       if (coupling) {
         gas->set_void_fraction(coupling->update_void_fraction(particles));
         coupling->prepare_exchange(particles, *gas);
@@ -289,12 +293,15 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
       summary.pressure_iterations += diagnostics.pressure_iterations;
       if (coupling) coupling->compute_particle_forces(particles, *gas, dem.external_force());
     }
-    for (int sub = 0; sub < substeps; ++sub) dem.step(particles);
+    if (!config.frozen_particles) {
+      for (int sub = 0; sub < substeps; ++sub) dem.step(particles);
+    }
 
     const double t = static_cast<double>(step) * dt;
     if (series_every > 0 && step % series_every == 0) {
       series.add(t, with_particles ? &particles : nullptr, config.shape, with_particles ? &dem : nullptr,
-                 gas ? &diagnostics : nullptr, gas ? gas_kinetic_energy(*gas, scratch) : 0.0);
+                 gas ? &diagnostics : nullptr, gas ? gas_kinetic_energy(*gas, scratch) : 0.0,
+                 gas ? gas->inlet_velocity() : 0.0);
     }
     if (snapshot_every > 0 && step % snapshot_every == 0) {
       char name[32];

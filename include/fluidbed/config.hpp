@@ -70,6 +70,7 @@ struct Config {
   Vec3 box_m = Vec3::Zero();  // the box spans [0, box_m] in x, y, z
   Vec3 gravity_m_s2 = Vec3(0, 0, -9.81);
   bool has_particles = true;  // false only for gas-only runs (no "particles" object)
+  bool frozen_particles = false;  // particles held in place (packed-bed checks): no DEM steps
   Spherocylinder shape;
   DemConfig dem;
   InitialConfig initial;

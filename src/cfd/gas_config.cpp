@@ -54,6 +54,7 @@ GasConfig parse_gas_config(const ConfigReader& gas) {
   c.viscosity_pa_s = gas.positive("viscosity", c.viscosity_pa_s);
   c.inlet_velocity_m_s = gas.number("inlet_velocity", c.inlet_velocity_m_s);
   if (c.inlet_velocity_m_s < 0.0) gas.fail("inlet_velocity", "the inlet blows upwards: expected >= 0");
+  c.inlet_ramp_time_s = gas.non_negative("inlet_ramp_time", 0.0);
   c.outlet_pressure_pa = gas.number("outlet_pressure", c.outlet_pressure_pa);
   c.side_walls = gas.choice("side_walls", {"no_slip", "free_slip"}, "no_slip") == "free_slip"
                      ? SideWalls::free_slip

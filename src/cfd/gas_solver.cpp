@@ -102,6 +102,13 @@ void GasSolver::apply_porous_zone() {
     if (in_zone_[c]) eps_[c] = eps_zone;
 }
 
+void GasSolver::set_inlet_velocity(double superficial_m_s) {
+  if (!(superficial_m_s >= 0.0) || !std::isfinite(superficial_m_s)) {
+    throw std::invalid_argument("GasSolver: the inlet velocity must be finite and >= 0");
+  }
+  config_.inlet_velocity_m_s = superficial_m_s;
+}
+
 void GasSolver::set_void_fraction(const std::vector<double>& eps) {
   check_size(eps, eps_.size(), "void fraction");
   int clamped = 0;

@@ -43,6 +43,7 @@ struct GasConfig {
   double density_kg_m3 = 1.2;
   double viscosity_pa_s = 1.8e-5;
   double inlet_velocity_m_s = 0.0;  // superficial: eps_f v_z on the bottom face
+  double inlet_ramp_time_s = 0.0;   // the run raises U linearly from 0 over this time (0: no ramp)
   double outlet_pressure_pa = 0.0;
   SideWalls side_walls = SideWalls::no_slip;
   GasAlgorithm algorithm = GasAlgorithm::piso;

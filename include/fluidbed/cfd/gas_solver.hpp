@@ -99,6 +99,10 @@ class GasSolver {
   // Horizontal mean of p at height z (linear between cell-centre layers).
   double mean_pressure_at(double z_m) const;
 
+  // Changes the superficial inlet velocity U for the following steps (start-up ramps, U sweeps).
+  void set_inlet_velocity(double superficial_m_s);
+  double inlet_velocity() const { return config_.inlet_velocity_m_s; }
+
   // Sets the velocity field (e.g. an initial condition); the inlet face is kept at U/eps.
   void set_velocity(const std::vector<double>& u, const std::vector<double>& v, const std::vector<double>& w);
 

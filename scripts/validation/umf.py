@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+"""Minimum fluidization from a ramped-inlet run (configs/validation/umf_ramp.json).
+
+Reads RUN_DIR/timeseries.csv, plots the bed pressure drop against the superficial velocity,
+and estimates U_mf as the velocity where a straight line through the rising (packed-bed) part
+meets the plateau (the mean pressure drop over the last 20 % of the ramp).
+
+Usage: /usr/bin/python3 scripts/validation/umf.py RUN_DIR [--weight PA] [--out FILE.png]
+"""
+import argparse
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_series(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows or "inlet_velocity_m_s" not in rows[0]:
+        sys.exit(f"{path}: no inlet_velocity_m_s column (not a coupled run?)")
+    u = [float(r["inlet_velocity_m_s"]) for r in rows]
+    dp = [float(r["pressure_drop_pa"]) for r in rows]
+    return u, dp
+
+
+def estimate_umf(u, dp, weight):
+    u_max = max(u)
+    plateau = [p for v, p in zip(u, dp) if v >= 0.8 * u_max]
+    plateau_dp = sum(plateau) / len(plateau)
+    # Packed-bed branch: points below half the plateau, fitted through the origin-free line.
+    rising = [(v, p) for v, p in zip(u, dp) if 0.05 * plateau_dp < p < 0.6 * plateau_dp]
+    if len(rising) < 5:
+        return plateau_dp, float("nan"), rising
+    n = len(rising)
+    mu = sum(v for v, _ in rising) / n
+    mp = sum(p for _, p in rising) / n
+    slope = sum((v - mu) * (p - mp) for v, p in rising) / sum((v - mu) ** 2 for v, _ in rising)
+    intercept = mp - slope * mu
+    return plateau_dp, (plateau_dp - intercept) / slope, rising
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("run_dir")
+    parser.add_argument("--weight", type=float, default=790.9, help="buoyant bed weight per area, Pa")
+    parser.add_argument("--measured-umf", type=float, default=1.3)
+    parser.add_argument("--out", default=None)
+    args = parser.parse_args()
+    u, dp = read_series(f"{args.run_dir}/timeseries.csv")
+    plateau, umf, _ = estimate_umf(u, dp, args.weight)
+    print(f"plateau pressure drop {plateau:.1f} Pa ({100 * plateau / args.weight:.1f} % of the bed weight "
+          f"{args.weight:.1f} Pa); simulated U_mf {umf:.3f} m/s (measured {args.measured_umf} m/s)")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(u, dp, lw=0.8, label="fluidbed")
+    ax.axhline(args.weight, color="k", ls="--", lw=0.8, label=f"bed weight / area ({args.weight:.0f} Pa)")
+    ax.axvline(args.measured_umf, color="r", ls=":", lw=0.8, label=f"measured U_mf ({args.measured_umf} m/s)")
+    if umf == umf:
+        ax.axvline(umf, color="b", ls=":", lw=0.8, label=f"simulated U_mf ({umf:.2f} m/s)")
+    ax.set_xlabel("superficial gas velocity U (m/s)")
+    ax.set_ylabel("bed pressure drop (Pa)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    out = args.out or f"{args.run_dir}/umf.png"
+    fig.savefig(out, dpi=120)
+    print(f"figure: {out}")
+
+
+if __name__ == "__main__":
+    main()
