@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "fluidbed/io/hdf5_util.hpp"
 #include "fluidbed/io/snapshot.hpp"
 
 namespace fluidbed {
@@ -108,6 +109,29 @@ TEST_F(CliTest, RunWritesSnapshotsThatReadBack) {
   const Result r2 = run_fluidbed("run " + write_config(again) + " --output " + (dir_ / "out2").string());
   ASSERT_EQ(r2.exit_code, 0) << r2.output;
   EXPECT_NE(r2.output.find("read 20 particles"), std::string::npos) << r2.output;
+}
+
+// Gas only: no particles, a fixed porous zone; snapshots hold the gas fields.
+TEST_F(CliTest, GasOnlyRunWritesGasFields) {
+  const fs::path out = dir_ / "out";
+  const Result r = run_fluidbed("run " + write_config(R"({
+    "domain": {"size": [0.1, 0.1, 0.5]},
+    "gas": {"enabled": true, "cells": [4, 4, 20], "inlet_velocity": 0.5,
+            "porous_zone": {"min": [0, 0, 0.1], "max": [0.1, 0.1, 0.2], "void_fraction": 0.5,
+                            "linear_coefficient": 100}},
+    "time": {"end": 0.005}, "output": {"snapshot_interval": 0.005}})") + " --output " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("50 CFD steps"), std::string::npos) << r.output;
+  h5::Handle f = h5::open_file_read_only(out / "snapshots/snapshot_000001.h5");
+  EXPECT_FALSE(h5::has_link(f.id(), "particles"));
+  h5::Handle g = h5::open_group(f.id(), "gas", "snapshot");
+  EXPECT_EQ(h5::dataset_dims(g.id(), "pressure", "snapshot"), (std::vector<hsize_t>{20, 4, 4}));
+  EXPECT_EQ(h5::dataset_dims(g.id(), "velocity_z_faces", "snapshot"), (std::vector<hsize_t>{21, 4, 4}));
+  EXPECT_EQ(h5::dataset_dims(g.id(), "velocity_cell", "snapshot"), (std::vector<hsize_t>{20, 4, 4, 3}));
+  const auto eps = h5::read_doubles(g.id(), "void_fraction", {20, 4, 4}, "snapshot");
+  EXPECT_DOUBLE_EQ(eps[4 * 4 * 5], 0.5);   // layer 5 (centre z = 0.1375 m): in the zone
+  EXPECT_DOUBLE_EQ(eps[4 * 4 * 15], 1.0);  // layer 15: above it
+  EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
 }
 
 TEST_F(CliTest, MissingKey) {

@@ -28,19 +28,20 @@ def read_series(path):
 
 
 def estimate_umf(u, dp, weight):
-    u_max = max(u)
-    plateau = [p for v, p in zip(u, dp) if v >= 0.8 * u_max]
-    plateau_dp = sum(plateau) / len(plateau)
-    # Packed-bed branch: points below half the plateau, fitted through the origin-free line.
-    rising = [(v, p) for v, p in zip(u, dp) if 0.05 * plateau_dp < p < 0.6 * plateau_dp]
-    if len(rising) < 5:
-        return plateau_dp, float("nan"), rising
-    n = len(rising)
-    mu = sum(v for v, _ in rising) / n
-    mp = sum(p for _, p in rising) / n
-    slope = sum((v - mu) * (p - mp) for v, p in rising) / sum((v - mu) ** 2 for v, _ in rising)
-    intercept = mp - slope * mu
-    return plateau_dp, (plateau_dp - intercept) / slope, rising
+    """U_mf two ways: where the pressure drop first reaches the bed weight, and where a line
+    through the upper packed-bed branch (50-95 % of the weight) meets the weight."""
+    first = next((v for v, p in zip(u, dp) if p >= weight), float("nan"))
+    upper = [(v, p) for v, p in zip(u, dp) if 0.5 * weight < p < 0.95 * weight and (first != first or v < first)]
+    knee = float("nan")
+    if len(upper) >= 5:
+        n = len(upper)
+        mu = sum(v for v, _ in upper) / n
+        mp = sum(p for _, p in upper) / n
+        slope = sum((v - mu) * (p - mp) for v, p in upper) / sum((v - mu) ** 2 for v, _ in upper)
+        knee = mu + (weight - mp) / slope
+    fluidized = [p for v, p in zip(u, dp) if first == first and v >= first + 0.1]
+    plateau = sum(fluidized) / len(fluidized) if fluidized else float("nan")
+    return first, knee, plateau
 
 
 def main():
@@ -51,9 +52,10 @@ def main():
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
     u, dp = read_series(f"{args.run_dir}/timeseries.csv")
-    plateau, umf, _ = estimate_umf(u, dp, args.weight)
-    print(f"plateau pressure drop {plateau:.1f} Pa ({100 * plateau / args.weight:.1f} % of the bed weight "
-          f"{args.weight:.1f} Pa); simulated U_mf {umf:.3f} m/s (measured {args.measured_umf} m/s)")
+    first, umf, plateau = estimate_umf(u, dp, args.weight)
+    print(f"simulated U_mf {umf:.3f} m/s from the knee of the packed-bed branch, {first:.3f} m/s where the "
+          f"pressure drop first reaches the bed weight {args.weight:.1f} Pa (measured {args.measured_umf} m/s); "
+          f"mean pressure drop above U_mf + 0.1 m/s: {plateau:.1f} Pa ({100 * (plateau / args.weight - 1):+.1f} %)")
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(u, dp, lw=0.8, label="fluidbed")
     ax.axhline(args.weight, color="k", ls="--", lw=0.8, label=f"bed weight / area ({args.weight:.0f} Pa)")

@@ -61,7 +61,6 @@ class FluidParticleCoupling {
   std::vector<double> beta_;
   CellVectorField particle_velocity_, source_;
   CellVectorField gas_velocity_, pressure_gradient_;  // scratch, reused every step
-  std::vector<Vec3> drag_scratch_;
 };
 
 }  // namespace fluidbed

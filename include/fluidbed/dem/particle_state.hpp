@@ -10,6 +10,9 @@
 
 namespace fluidbed {
 
+// Below this many particles a step is a few microseconds and OpenMP's fork/join would dominate.
+inline constexpr std::size_t kParallelMinParticles = 512;
+
 struct ParticleState {
   std::vector<std::int64_t> id;
   std::vector<Vec3> position;          // m, centre of mass
@@ -49,9 +52,4 @@ double rotational_kinetic_energy(const ParticleState& p, const Spherocylinder& s
 // The rotation that takes the body z axis onto `axis` (shortest arc).
 Quat orientation_from_axis(const Vec3& axis);
 
-}  // namespace fluidbed
-
-namespace fluidbed {
-// Below this many particles a step is a few microseconds and OpenMP's fork/join would dominate.
-inline constexpr std::size_t kParallelMinParticles = 512;
 }  // namespace fluidbed
