@@ -253,7 +253,7 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   };
 
   // The outer step is the CFD step when there is gas (with its DEM substeps), else the DEM step.
-  const int substeps = with_gas ? (with_particles ? config.coupling.dem_steps_per_cfd_step : 0) : 1;
+  const int substeps = config.coupling.dem_steps_per_cfd_step;
   const double dt = with_gas ? config.gas.dt_s : config.dem.dt_s;
   const auto steps = static_cast<std::int64_t>(std::llround(config.end_time_s / dt));
   auto every = [&](double interval) {
@@ -278,25 +278,31 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   if (log && steps > 0) progress.emplace(*log, "run", config.end_time_s, config.output.progress_interval_s, options.terminal);
   const auto start = Clock::now();
   std::int64_t snapshot_index = 0;
-  for (std::int64_t step = 1; step <= steps; ++step) {
-    if (gas) {
-      if (config.gas.inlet_ramp_time_s > 0.0) {
-        const double ramp = std::min(1.0, static_cast<double>(step) * dt / config.gas.inlet_ramp_time_s);
-        gas->set_inlet_velocity(ramp * config.gas.inlet_velocity_m_s);
-      }
-      if (coupling) {
-        gas->set_void_fraction(coupling->update_void_fraction(particles));
-        coupling->prepare_exchange(particles, *gas);
-        gas->set_particle_coupling(coupling->beta(), coupling->particle_velocity(), coupling->source());
-      }
-      diagnostics = gas->step(config.gas.dt_s);
-      summary.pressure_iterations += diagnostics.pressure_iterations;
-      if (coupling) coupling->compute_particle_forces(particles, *gas, dem.external_force());
+  // One outer step: MODEL.md section 4, a line per stage.
+  auto advance = [&](std::int64_t step) {
+    if (!gas) {
+      if (!config.frozen_particles) dem.step(particles);
+      return;
     }
-    if (!config.frozen_particles) {
-      for (int sub = 0; sub < substeps; ++sub) dem.step(particles);
+    if (config.gas.inlet_ramp_time_s > 0.0) {
+      const double ramp = std::min(1.0, static_cast<double>(step) * dt / config.gas.inlet_ramp_time_s);
+      gas->set_inlet_velocity(ramp * config.gas.inlet_velocity_m_s);
     }
+    if (coupling) {
+      gas->set_void_fraction(coupling->update_void_fraction(particles));  // eps_f from the particles
+      coupling->prepare_exchange(particles, *gas);                         // closures at the gas state
+      gas->set_particle_coupling(coupling->beta(), coupling->particle_velocity(), coupling->source());
+    }
+    diagnostics = gas->step(config.gas.dt_s);  // PISO with the implicit drag
+    summary.pressure_iterations += diagnostics.pressure_iterations;
+    if (!coupling) return;
+    coupling->compute_particle_forces(particles, *gas, dem.external_force());  // held over the substeps
+    if (config.frozen_particles) return;
+    for (int sub = 0; sub < substeps; ++sub) dem.step(particles);
+  };
 
+  for (std::int64_t step = 1; step <= steps; ++step) {
+    advance(step);
     const double t = static_cast<double>(step) * dt;
     if (series_every > 0 && step % series_every == 0) {
       series.add(t, with_particles ? &particles : nullptr, config.shape, with_particles ? &dem : nullptr,
