@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 #include "fluidbed/dem/integrator.hpp"
 #include "fluidbed/dem/segment_distance.hpp"
 
@@ -77,10 +79,6 @@ void DemSolver::update_neighbors(ParticleState& p) {
       }
     }
   }
-  pair_force_.resize(neighbors_.pair_count());
-  pair_torque_i_.resize(neighbors_.pair_count());
-  pair_torque_j_.resize(neighbors_.pair_count());
-  pair_touching_.resize(neighbors_.pair_count());
 }
 
 void DemSolver::compute_forces(ParticleState& p) {
@@ -88,88 +86,120 @@ void DemSolver::compute_forces(ParticleState& p) {
   const Spherocylinder& shape = settings_.shape;
   const double half = 0.5 * shape.shaft_length_m;
   const double contact_range = 2.0 * shape.radius_m;
+  const double contact_range_sq = contact_range * contact_range;
   const double dt = settings_.dt_s;
   const Vec3 weight = shape.mass() * settings_.gravity_m_s2;
   const auto& partners = neighbors_.partners();
+  const auto& offsets = neighbors_.offsets();
+  const std::size_t pair_count = neighbors_.pair_count();
   const ContactCoefficients& law = law_.particle;
-  double max_overlap = 0.0;
-  std::size_t contacts = 0;
-
-  // Between the kicks the velocities lag the positions by half a step; the dashpots see them
-  // extrapolated to the force time with the last force, which keeps the restitution second-order
-  // accurate in dt (with the lagging velocity, e_n = 0.5 comes out 3.5 % high at 30 steps per contact).
-  contact_velocity_.resize(n);
-  contact_angular_velocity_.resize(n);
   const double half_dt_over_m = 0.5 * dt / shape.mass();
   const InverseInertia inverse_inertia(shape);
-#pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    contact_velocity_[i] = p.velocity[i] + half_dt_over_m * p.force[i];
-    contact_angular_velocity_[i] =
-        angular_velocity(p.angular_momentum[i] + 0.5 * dt * p.torque[i], axes_[i], inverse_inertia);
-  }
-  // Centres farther apart than L + 2R cannot touch, whatever the orientations: a cheap test that
-  // spares the segment distance for the listed pairs that are not (yet) in contact.
-  const double reach = shape.shaft_length_m + contact_range;
-  const double reach_sq = reach * reach;
+  double max_overlap = 0.0;
+  std::size_t contacts = 0;
+  contact_velocity_.resize(n);
+  contact_angular_velocity_.resize(n);
 
-#pragma omp parallel for schedule(dynamic, 64) if (n > kParallelMinParticles) reduction(max : max_overlap) reduction(+ : contacts)
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& xi = p.position[i];
-    const Vec3& ui = axes_[i];
-    const Vec3& wi = contact_angular_velocity_[i];
-    for (std::size_t k = neighbors_.begin(i); k < neighbors_.begin(i + 1); ++k) {
-      const int j = partners[k];
-      const Vec3& xj = p.position[j];
-      const Vec3& uj = axes_[j];
-      const bool may_touch = (xj - xi).squaredNorm() < reach_sq;
-      const auto cp = may_touch ? segment_closest_points(xi, ui, half, xj, uj, half) : SegmentClosestPoints{0, 0, reach_sq};
-      if (cp.distance_squared >= contact_range * contact_range) {
-        pair_spring_[k].setZero();  // contact ended (or never began): its history is dropped
-        pair_touching_[k] = 0;
-        continue;
-      }
-      const Vec3 si = xi + cp.t1 * ui;
-      const Vec3 sj = xj + cp.t2 * uj;
-      Vec3 normal = sj - si;
-      const double distance = std::sqrt(cp.distance_squared);
-      if (distance > 1e-12 * contact_range) {
-        normal /= distance;
-      } else {
-        // Shafts intersect: the only meaningful normal is across both axes (or any, if parallel).
-        normal = ui.cross(uj);
-        if (normal.squaredNorm() < 1e-24) normal = ui.unitOrthogonal();
-        normal.normalize();
-      }
-      const double overlap = contact_range - distance;
-      const Vec3 contact_point = 0.5 * (si + sj);
-      const Vec3 arm_i = contact_point - xi;
-      const Vec3 arm_j = contact_point - xj;
-      const Vec3& wj = contact_angular_velocity_[j];
-      const Vec3 v_rel = (contact_velocity_[i] + wi.cross(arm_i)) - (contact_velocity_[j] + wj.cross(arm_j));
-      const Vec3 f = contact_force(law, normal, overlap, v_rel, dt, pair_spring_[k]);
-      pair_force_[k] = f;
-      pair_torque_i_[k] = arm_i.cross(f);
-      pair_torque_j_[k] = -arm_j.cross(f);
-      pair_touching_[k] = 1;
-      max_overlap = std::max(max_overlap, overlap);
-      ++contacts;
+#pragma omp parallel if (n > kParallelMinParticles)
+  {
+    const int threads = omp_get_num_threads();
+    const int thread = omp_get_thread_num();
+#pragma omp single
+    {
+      thread_force_.resize(static_cast<std::size_t>(threads));
+      thread_torque_.resize(static_cast<std::size_t>(threads));
     }
-  }
+    // Between the kicks the velocities lag the positions by half a step; the dashpots see them
+    // extrapolated to the force time with the last force, which keeps the restitution second-order
+    // accurate in dt (with the lagging velocity, e_n = 0.5 comes out 3.5 % high at 30 steps per contact).
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      contact_velocity_[i] = p.velocity[i] + half_dt_over_m * p.force[i];
+      contact_angular_velocity_[i] =
+          angular_velocity(p.angular_momentum[i] + 0.5 * dt * p.torque[i], axes_[i], inverse_inertia);
+    }
 
-#pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.force[i] = weight + external_force_[i];
-    p.torque[i].setZero();
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t k = neighbors_.begin(i); k < neighbors_.begin(i + 1); ++k) {
-      if (!pair_touching_[k]) continue;
-      const int j = partners[k];
-      p.force[i] += pair_force_[k];
-      p.force[j] -= pair_force_[k];
-      p.torque[i] += pair_torque_i_[k];
-      p.torque[j] += pair_torque_j_[k];
+    // Each thread takes a contiguous block of particles holding an equal share of the pairs and
+    // sums its pair forces into its own buffer: no atomics, and a fixed block layout for a given
+    // thread count, so a run is reproducible bit for bit at that count.
+    std::vector<Vec3>& my_force = thread_force_[static_cast<std::size_t>(thread)];
+    std::vector<Vec3>& my_torque = thread_torque_[static_cast<std::size_t>(thread)];
+    my_force.assign(n, Vec3::Zero());
+    my_torque.assign(n, Vec3::Zero());
+    auto block_start = [&](int t) {
+      if (t >= threads) return n;
+      const std::size_t target = pair_count * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+      return static_cast<std::size_t>(std::lower_bound(offsets.begin(), offsets.begin() + static_cast<std::ptrdiff_t>(n), target) -
+                                      offsets.begin());
+    };
+    const std::size_t first = thread == 0 ? 0 : block_start(thread);
+    const std::size_t last = block_start(thread + 1);
+    double my_max_overlap = 0.0;
+    std::size_t my_contacts = 0;
+    for (std::size_t i = first; i < last; ++i) {
+      const Vec3 xi = p.position[i];
+      const Vec3 ui = axes_[i];
+      const Vec3 vi = contact_velocity_[i];
+      const Vec3 wi = contact_angular_velocity_[i];
+      Vec3 force_i = Vec3::Zero();
+      Vec3 torque_i = Vec3::Zero();
+      for (std::size_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+        const int j = partners[k];
+        const Vec3& xj = p.position[j];
+        const Vec3& uj = axes_[j];
+        const auto cp = segment_closest_points(xi, ui, half, xj, uj, half);
+        if (cp.distance_squared >= contact_range_sq) {
+          // Contact ended (or never began): its history is dropped. Written only when set, so
+          // the many listed pairs that are apart do not dirty the spring array every step.
+          Vec3& spring = pair_spring_[k];
+          if (spring.x() != 0.0 || spring.y() != 0.0 || spring.z() != 0.0) spring.setZero();
+          continue;
+        }
+        const Vec3 si = xi + cp.t1 * ui;
+        const Vec3 sj = xj + cp.t2 * uj;
+        Vec3 normal = sj - si;
+        const double distance = std::sqrt(cp.distance_squared);
+        if (distance > 1e-12 * contact_range) {
+          normal *= 1.0 / distance;
+        } else {
+          // Shafts intersect: the only meaningful normal is across both axes (or any, if parallel).
+          normal = ui.cross(uj);
+          if (normal.squaredNorm() < 1e-24) normal = ui.unitOrthogonal();
+          normal.normalize();
+        }
+        const double overlap = contact_range - distance;
+        const Vec3 contact_point = 0.5 * (si + sj);
+        const Vec3 arm_i = contact_point - xi;
+        const Vec3 arm_j = contact_point - xj;
+        const Vec3 v_rel = (vi + wi.cross(arm_i)) - (contact_velocity_[j] + contact_angular_velocity_[j].cross(arm_j));
+        const Vec3 f = contact_force(law, normal, overlap, v_rel, dt, pair_spring_[k]);
+        force_i += f;
+        torque_i += arm_i.cross(f);
+        my_force[j] -= f;
+        my_torque[j] -= arm_j.cross(f);
+        my_max_overlap = std::max(my_max_overlap, overlap);
+        ++my_contacts;
+      }
+      my_force[i] += force_i;
+      my_torque[i] += torque_i;
+    }
+#pragma omp critical(fluidbed_contact_stats)
+    {
+      max_overlap = std::max(max_overlap, my_max_overlap);
+      contacts += my_contacts;
+    }
+#pragma omp barrier
+    // Thread buffers are summed in thread order: the same order for every particle and step.
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 force = weight + external_force_[i];
+      Vec3 torque = Vec3::Zero();
+      for (int t = 0; t < threads; ++t) {
+        force += thread_force_[static_cast<std::size_t>(t)][i];
+        torque += thread_torque_[static_cast<std::size_t>(t)][i];
+      }
+      p.force[i] = force;
+      p.torque[i] = torque;
     }
   }
   stats_.particle_contacts = contacts;

@@ -64,10 +64,8 @@ class DemSolver {
   std::vector<Vec3> pair_spring_;  // tangential spring of each Verlet-list pair (zero: no contact)
   std::vector<Vec3> wall_spring_;  // kWallSlotsPerParticle per particle
   std::vector<Vec3> external_force_;
-  // Per-pair results of the parallel pair loop, summed in a fixed order so the result does not
-  // depend on the thread count.
-  std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
-  std::vector<unsigned char> pair_touching_;
+  // Pair forces and torques of each OpenMP thread, summed in thread order after the pair loop.
+  std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
   std::vector<Vec3> contact_velocity_, contact_angular_velocity_;
   std::vector<Vec3> axes_;  // unit axis of each particle at the current orientation
   // The list before the last rebuild, kept to carry springs over (buffers reused between builds).
