@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <optional>
 
+#include "fluidbed/bench.hpp"
 #include "fluidbed/closures/particle_fluid_force.hpp"
 #include "fluidbed/config.hpp"
 #include "fluidbed/io/progress.hpp"
@@ -142,9 +143,37 @@ int main(int argc, char** argv) {
   closures_cmd->add_option("--config", closures_config, "Take particle, gas and closure settings from this config")
       ->check(CLI::ExistingFile);
 
+  fluidbed::BenchOptions bench_options;
+  std::string peers_script;
+  bool quick = false;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Time the DEM, the gas, the paper case and 8k/64k/512k-particle beds; print the table of docs/performance.md");
+  bench->add_option("--config", bench_options.base_config, "Base config (default: the paper case)")
+      ->check(CLI::ExistingFile)->capture_default_str();
+  bench->add_option("--bed", bench_options.bed_file, "Settled bed it starts from (HDF5)")->capture_default_str();
+  bench->add_option("--output", bench_options.output_dir, "Folder for the runs and bench.json / bench.md")->capture_default_str();
+  bench->add_option("--threads", bench_options.threads, "Thread counts to compare")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  bench->add_option("--tiles", bench_options.tiles, "Copies of the bed per axis for the scaling rows (1: 8k, 2: 64k, 4: 512k)")
+      ->check(CLI::Range(1, 8))->capture_default_str();
+  bench->add_option("--paper-time", bench_options.paper_time_s, "Simulated seconds of the paper-case timing")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  bench->add_option("--peers", peers_script, "Also run the LIGGGHTS and pisoFoam peers (benchmarks/peers/run_peers.sh)")
+      ->check(CLI::ExistingFile);
+  bench->add_flag("--quick", quick, "A two-minute look: 0.02 s of the paper case, 8k and 64k only");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run->parsed()) return run_command(config_path, threads, output_dir, end_time);
+    if (bench->parsed()) {
+      bench_options.peers_script = peers_script;
+      if (quick) {
+        bench_options.paper_time_s = 0.02;
+        bench_options.tiles = {1, 2};
+      }
+      fluidbed::run_benchmarks(bench_options, std::cout);
+      return 0;
+    }
     if (closures_cmd->parsed()) return closures_command(reynolds, void_fraction, alphas, csv, closures_config);
   } catch (const fluidbed::ConfigError& e) {
     std::cerr << "fluidbed: error: " << e.what() << "\n";

@@ -3,10 +3,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iomanip>
 #include <optional>
 #include <ostream>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <omp.h>
 
 #include "fluidbed/cfd/gas_solver.hpp"
 #include "fluidbed/coupling/fluid_particle_coupling.hpp"
@@ -277,6 +281,8 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   std::optional<ProgressReporter> progress;
   if (log && steps > 0) progress.emplace(*log, "run", config.end_time_s, config.output.progress_interval_s, options.terminal);
   const auto start = Clock::now();
+  const double dem_busy_at_start = dem.busy_seconds();  // settling is not part of the run
+  const std::int64_t dem_steps_at_start = dem.steps_taken();
   std::int64_t snapshot_index = 0;
   // One outer step: MODEL.md section 4, a line per stage.
   auto advance = [&](std::int64_t step) {
@@ -328,6 +334,12 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   summary.steps = steps;
   summary.simulated_time_s = static_cast<double>(steps) * dt;
   summary.wall_time_s = seconds_since(start);
+  summary.dem_wall_time_s = dem.busy_seconds() - dem_busy_at_start;
+  summary.dem_steps = dem.steps_taken() - dem_steps_at_start;
+  summary.gas_wall_time_s = gas ? gas->busy_seconds() : 0.0;
+  summary.coupling_wall_time_s = coupling ? coupling->busy_seconds() : 0.0;
+  summary.threads = omp_get_max_threads();
+  summary.particles = particles.size();
   if (progress) progress->finish(summary.simulated_time_s, steps);
   write_snapshot(dir / "final.h5", content(), SnapshotMetadata{summary.simulated_time_s, steps, config_json});
   series.write(dir / "timeseries.csv");
@@ -337,7 +349,42 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
     summary.bed = bed_metrics(particles, config.shape, config.box_m);
   }
   summary.last_gas_step = diagnostics;
+  summary.peak_memory_bytes = peak_resident_memory_bytes();
+  write_text_file_atomically(dir / "summary.json", summary_json(summary, config) + "\n");
   return summary;
+}
+
+std::int64_t peak_resident_memory_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return 1024 * std::stoll(line.substr(6));  // the kernel reports kB
+  }
+  return 0;
+}
+
+std::string summary_json(const RunSummary& s, const Config& config) {
+  const double other = s.wall_time_s - s.dem_wall_time_s - s.gas_wall_time_s - s.coupling_wall_time_s;
+  nlohmann::json j = {
+      {"simulated_time_s", s.simulated_time_s},
+      {"steps", s.steps},
+      {"dem_steps", s.dem_steps},
+      {"particles", s.particles},
+      {"gas_cells", config.gas.enabled ? config.gas.cells[0] * config.gas.cells[1] * config.gas.cells[2] : 0},
+      {"threads", s.threads},
+      {"wall_time_s", s.wall_time_s},
+      {"wall_time_per_simulated_second_s", s.simulated_time_s > 0 ? s.wall_time_s / s.simulated_time_s : 0.0},
+      {"stage_wall_time_s", {{"dem", s.dem_wall_time_s}, {"gas", s.gas_wall_time_s}, {"coupling", s.coupling_wall_time_s},
+                             {"output_and_other", other}}},
+      {"settle", {{"performed", s.settle.performed}, {"simulated_time_s", s.settle.time_s}, {"steps", s.settle.steps},
+                  {"wall_time_s", s.settle.wall_time_s}}},
+      {"neighbor_builds", s.neighbor_builds},
+      {"pressure_iterations", s.pressure_iterations},
+      {"max_overlap_m", s.max_overlap_m},
+      {"bed_height_m", s.bed.height_m},
+      {"peak_memory_bytes", s.peak_memory_bytes},
+  };
+  return j.dump(2);
 }
 
 }  // namespace fluidbed

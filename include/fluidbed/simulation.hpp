@@ -1,10 +1,12 @@
 #pragma once
 // A run from its config to its output folder: prepare the initial state, then the time loop.
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "fluidbed/analysis/bed_metrics.hpp"
 #include "fluidbed/cfd/gas_solver.hpp"
@@ -44,7 +46,20 @@ struct RunSummary {
   BedMetrics bed;                 // at the end
   std::int64_t pressure_iterations = 0;  // summed over the run
   GasStepDiagnostics last_gas_step;
+  // Where the wall time of the run proper went (s); the rest is output and bookkeeping.
+  double dem_wall_time_s = 0.0;
+  double gas_wall_time_s = 0.0;
+  double coupling_wall_time_s = 0.0;
+  std::int64_t dem_steps = 0;
+  std::size_t particles = 0;
+  int threads = 1;                    // OpenMP threads available to the run
+  std::int64_t peak_memory_bytes = 0;  // peak resident set size of the process (0: unknown)
 };
+
+// The summary as JSON (written by run_simulation as RUN_DIR/summary.json).
+std::string summary_json(const RunSummary& summary, const Config& config);
+// Peak resident set size of this process in bytes (VmHWM), 0 where the system does not say.
+std::int64_t peak_resident_memory_bytes();
 
 // Particles of the config's initial state; generated beds are inserted and settled (using dem).
 ParticleState prepare_initial_state(const Config& config, DemSolver& dem, SettleReport& report, std::ostream* log,

@@ -609,6 +609,7 @@ void GasSolver::finish_diagnostics(double dt, bool steady, GasStepDiagnostics& d
 
 GasStepDiagnostics GasSolver::step(double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("GasSolver::step: dt must be > 0");
+  const auto timing = busy_.measure();
   return config_.algorithm == GasAlgorithm::piso ? step_piso(dt) : step_simple();
 }
 

@@ -11,6 +11,7 @@ FluidParticleCoupling::FluidParticleCoupling(const CouplingConfig& config, const
       offsets_(satellite_offsets(shape, config.satellite_points)) {}
 
 const std::vector<double>& FluidParticleCoupling::update_void_fraction(const ParticleState& p) {
+  const auto timing = busy_.measure();
   weights_.compute(p, offsets_, grid_);
   eps_ = void_fraction_from_weights(weights_, shape_.volume(), grid_);
   return eps_;
@@ -59,6 +60,7 @@ Vec3 FluidParticleCoupling::trilinear(const Vec3& x, const CellVectorField& f) c
 }
 
 void FluidParticleCoupling::prepare_exchange(const ParticleState& p, const GasSolver& gas) {
+  const auto timing = busy_.measure();
   const std::size_t n = p.size();
   gas.cell_velocity(gas_velocity_);
   const std::vector<double>& eps = gas.void_fraction();  // clamped at eps_min, as the gas sees it
@@ -107,6 +109,7 @@ void FluidParticleCoupling::prepare_exchange(const ParticleState& p, const GasSo
 
 void FluidParticleCoupling::compute_particle_forces(const ParticleState& p, const GasSolver& gas,
                                                     std::vector<Vec3>& force) {
+  const auto timing = busy_.measure();
   const std::size_t n = p.size();
   gas.cell_velocity(gas_velocity_);
   if (config_.pressure_gradient_force) gas.pressure_gradient(pressure_gradient_);

@@ -31,7 +31,7 @@ double mirror_into(double x, double length) {
   return std::clamp(x, 0.0, length);
 }
 
-int cell_index(double x, double h, int n) { return std::clamp(static_cast<int>(x / h), 0, n - 1); }
+int cell_index(double x, double inverse_h, int n) { return std::clamp(static_cast<int>(x * inverse_h), 0, n - 1); }
 
 }  // namespace
 
@@ -53,42 +53,51 @@ std::vector<Vec3> satellite_offsets(const Spherocylinder& shape, int count) {
 
 void ParticleCellWeights::compute(const ParticleState& p, const std::vector<Vec3>& body_offsets, const MacGrid& grid) {
   const std::size_t n = p.size();
-  const double share = 1.0 / static_cast<double>(body_offsets.size());
-  scratch_.resize(n);
+  const std::size_t points = body_offsets.size();
+  const double share = 1.0 / static_cast<double>(points);
+  const double inv_h[3] = {1.0 / grid.dx_m, 1.0 / grid.dy_m, 1.0 / grid.dz_m};
+  // At most one cell per point; a particle touches a few, so the scratch is a fixed-width table.
+  scratch_cells_.resize(n * points);
+  scratch_points_.resize(n * points);
+  scratch_count_.resize(n);
 #pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
-    auto& mine = scratch_[i];
-    mine.clear();
+    std::size_t* cells = &scratch_cells_[i * points];
+    int* counts = &scratch_points_[i * points];
+    std::size_t unique = 0;
     const Eigen::Matrix3d rotation = p.orientation[i].toRotationMatrix();
     for (const Vec3& offset : body_offsets) {
       const Vec3 x = p.position[i] + rotation * offset;
-      const int ci = cell_index(mirror_into(x.x(), grid.lx_m), grid.dx_m, grid.nx);
-      const int cj = cell_index(mirror_into(x.y(), grid.ly_m), grid.dy_m, grid.ny);
-      const int ck = cell_index(mirror_into(x.z(), grid.lz_m), grid.dz_m, grid.nz);
-      mine.emplace_back(grid.cell(ci, cj, ck), 1);
-    }
-    // Merge points that fall in the same cell: a particle touches a few cells, not n_sp.
-    std::sort(mine.begin(), mine.end());
-    std::size_t out = 0;
-    for (std::size_t k = 0; k < mine.size(); ++k) {
-      if (out > 0 && mine[out - 1].first == mine[k].first) {
-        ++mine[out - 1].second;
-      } else {
-        mine[out++] = mine[k];
+      const int ci = cell_index(mirror_into(x.x(), grid.lx_m), inv_h[0], grid.nx);
+      const int cj = cell_index(mirror_into(x.y(), grid.ly_m), inv_h[1], grid.ny);
+      const int ck = cell_index(mirror_into(x.z(), grid.lz_m), inv_h[2], grid.nz);
+      const std::size_t cell = grid.cell(ci, cj, ck);
+      // Kept sorted by cell and merged: a short insertion, since the list holds a handful of cells.
+      std::size_t k = 0;
+      while (k < unique && cells[k] < cell) ++k;
+      if (k < unique && cells[k] == cell) {
+        ++counts[k];
+        continue;
       }
+      for (std::size_t m = unique; m > k; --m) {
+        cells[m] = cells[m - 1];
+        counts[m] = counts[m - 1];
+      }
+      cells[k] = cell;
+      counts[k] = 1;
+      ++unique;
     }
-    mine.resize(out);
+    scratch_count_[i] = unique;
   }
   offsets_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + scratch_[i].size();
+  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + scratch_count_[i];
   cells_.resize(offsets_[n]);
   fractions_.resize(offsets_[n]);
+#pragma omp parallel for schedule(static) if (n > kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
-    std::size_t k = offsets_[i];
-    for (const auto& [cell, points] : scratch_[i]) {
-      cells_[k] = cell;
-      fractions_[k] = points * share;
-      ++k;
+    for (std::size_t k = 0; k < scratch_count_[i]; ++k) {
+      cells_[offsets_[i] + k] = scratch_cells_[i * points + k];
+      fractions_[offsets_[i] + k] = scratch_points_[i * points + k] * share;
     }
   }
 }

@@ -40,6 +40,8 @@ void DemSolver::initialize(ParticleState& p) {
 }
 
 void DemSolver::step(ParticleState& p) {
+  const auto timing = busy_.measure();
+  ++steps_taken_;
   const double dt = settings_.dt_s;
   half_kick(p, settings_.shape, dt);
   drift_and_rotate(p, settings_.shape, dt);

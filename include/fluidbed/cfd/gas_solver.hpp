@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "fluidbed/busy_time.hpp"
 #include "fluidbed/cfd/gas_config.hpp"
 #include "fluidbed/cfd/mac_grid.hpp"
 #include "fluidbed/cfd/stencil.hpp"
@@ -59,6 +60,8 @@ class GasSolver {
 
   const MacGrid& grid() const { return grid_; }
   const GasConfig& config() const { return config_; }
+  // Wall time spent in step() so far (s).
+  double busy_seconds() const { return busy_.seconds(); }
   double time_s() const { return time_s_; }
   long step_count() const { return steps_; }
 
@@ -124,6 +127,7 @@ class GasSolver {
   GasStepDiagnostics step_simple();
 
   GasConfig config_;
+  BusyTime busy_;
   MacGrid grid_;
   Vec3 gravity_;
   double time_s_ = 0.0;

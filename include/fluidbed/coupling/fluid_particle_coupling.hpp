@@ -10,6 +10,7 @@
 // docs/coupling.md). grad p is interpolated trilinearly to the centre.
 #include <vector>
 
+#include "fluidbed/busy_time.hpp"
 #include "fluidbed/cfd/gas_solver.hpp"
 #include "fluidbed/closures/particle_fluid_force.hpp"
 #include "fluidbed/coupling/coupling_config.hpp"
@@ -43,6 +44,8 @@ class FluidParticleCoupling {
 
   const std::vector<closures::ParticleFluidForce>& closure_values() const { return closure_; }
   const ParticleCellWeights& weights() const { return weights_; }
+  // Wall time spent in the three stages above so far (s).
+  double busy_seconds() const { return busy_.seconds(); }
 
  private:
   Vec3 cell_mean(std::size_t particle, const CellVectorField& field) const;
@@ -61,6 +64,7 @@ class FluidParticleCoupling {
   std::vector<double> beta_;
   CellVectorField particle_velocity_, source_;
   CellVectorField gas_velocity_, pressure_gradient_;  // scratch, reused every step
+  BusyTime busy_;
 };
 
 }  // namespace fluidbed

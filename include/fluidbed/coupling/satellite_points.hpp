@@ -33,7 +33,10 @@ class ParticleCellWeights {
   std::vector<std::size_t> offsets_;
   std::vector<std::size_t> cells_;
   std::vector<double> fractions_;
-  std::vector<std::vector<std::pair<std::size_t, int>>> scratch_;
+  // Per particle, up to one cell per satellite point: the cells, their point counts, how many.
+  std::vector<std::size_t> scratch_cells_;
+  std::vector<int> scratch_points_;
+  std::vector<std::size_t> scratch_count_;
 };
 
 // 1 - (particle volume in the cell) / V_cell, not clamped (values < 0 mean overfull cells).

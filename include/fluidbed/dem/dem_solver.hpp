@@ -3,8 +3,10 @@
 // wall forces, kick. Owns what persists between steps besides the particles themselves: the
 // Verlet list and the tangential springs of every contact.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
+#include "fluidbed/busy_time.hpp"
 #include "fluidbed/config.hpp"
 #include "fluidbed/dem/contact_force.hpp"
 #include "fluidbed/dem/neighbor_list.hpp"
@@ -49,6 +51,9 @@ class DemSolver {
   const ContactLaw& law() const { return law_; }
   const ContactStats& contact_stats() const { return stats_; }
   const NeighborList& neighbor_list() const { return neighbors_; }
+  // Wall time spent in step() so far (s), and how many steps that was.
+  double busy_seconds() const { return busy_.seconds(); }
+  std::int64_t steps_taken() const { return steps_taken_; }
   // Elastic energy stored in the normal and tangential springs of all current contacts.
   double contact_potential_energy(const ParticleState& p) const;
 
@@ -73,6 +78,8 @@ class DemSolver {
   std::vector<int> previous_partners_;
   std::vector<Vec3> previous_spring_;
   ContactStats stats_;
+  BusyTime busy_;
+  std::int64_t steps_taken_ = 0;
 };
 
 }  // namespace fluidbed
