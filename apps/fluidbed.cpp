@@ -167,9 +167,9 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_command(config_path, threads, output_dir, end_time);
     if (bench->parsed()) {
       bench_options.peers_script = peers_script;
-      if (quick) {
-        bench_options.paper_time_s = 0.02;
-        bench_options.tiles = {1, 2};
+      if (quick) {  // explicit options still win
+        if (bench->count("--paper-time") == 0) bench_options.paper_time_s = 0.02;
+        if (bench->count("--tiles") == 0) bench_options.tiles = {1, 2};
       }
       fluidbed::run_benchmarks(bench_options, std::cout);
       return 0;

@@ -295,23 +295,27 @@ def run_openfoam(out: Path, args) -> dict:
 # ----------------------------------------------------------------------------------------------
 # fluidbed (optional, for the ratio measured in the same run)
 # ----------------------------------------------------------------------------------------------
-def run_fluidbed(out: Path, args) -> list[dict]:
+FLUIDBED_CASES = {
+    "dem": (r"^BM_DemStepPaperBed/[12]/real_time$", "8000_rods_settled"),
+    "gas": (r"^BM_GasStep/n:10/threads:[12]/bed:0/predictor:1/real_time$", "column_10x10x100"),
+}
+
+
+def run_fluidbed(out: Path, args, kinds: list[str]) -> list[dict]:
     src = Path(args.fluidbed_bench).resolve()
     if not src.exists():
         raise RuntimeError(f"fluidbed benchmark binary {src} not found")
     work = out / "fluidbed"
     work.mkdir(parents=True, exist_ok=True)
     exe = work / "fluidbed_bench"
-    shutil.copy2(src, exe)  # a private copy: the build tree may be rebuilt while we run
+    if not exe.exists():
+        shutil.copy2(src, exe)  # a private copy: the build tree may be rebuilt while we run
     bed = Path(args.fluidbed_bed).resolve()
     env = dict(os.environ)
     env["FLUIDBED_BED"] = str(bed)
     results = []
-    cases = [
-        ("dem", r"^BM_DemStepPaperBed/[12]/real_time$", "8000_rods_settled"),
-        ("gas", r"^BM_GasStep/n:10/threads:[12]/bed:0/predictor:1/real_time$", "column_10x10x100"),
-    ]
-    for kind, flt, case in cases:
+    for kind in kinds:
+        flt, case = FLUIDBED_CASES[kind]
         if kind == "dem" and not bed.exists():
             log(f"fluidbed: no settled bed {bed}; skipping the DEM kernel")
             continue
@@ -336,6 +340,23 @@ def run_fluidbed(out: Path, args) -> list[dict]:
                             "cpu_ms_per_step": round(b["cpu_time"] * unit, 4), "benchmark": name,
                             "counters": {k: b[k] for k in ("particles", "pairs", "contacts", "p_iters", "mom_iters", "cells") if k in b}})
     return results
+
+
+def report_fluidbed(report: dict, fb: list[dict]) -> None:
+    peers = {p["peer"]: p for p in report["peers"]}
+    for r in fb:
+        ref = peers.get("liggghts" if r["kind"] == "dem" else "pisofoam")
+        if ref:
+            # ratio = fluidbed time / peer time (< 1 means fluidbed is faster); wall clock, and CPU time
+            # for the 1-thread kernels (less sensitive to other jobs on a shared machine)
+            r["peer_ms_per_step"] = ref["ms_per_step"]
+            r["ratio_to_peer"] = round(r["ms_per_step"] / ref["ms_per_step"], 3)
+            if r["threads"] == 1 and ref.get("cpu_ms_per_step"):
+                r["peer_cpu_ms_per_step"] = ref["cpu_ms_per_step"]
+                r["cpu_ratio_to_peer"] = round(r["cpu_ms_per_step"] / ref["cpu_ms_per_step"], 3)
+        report["peers"].append(r)
+        print(kv_line(r, ["peer", "case", "ms_per_step", "cpu_ms_per_step", "threads", "ratio_to_peer", "cpu_ratio_to_peer"]),
+              flush=True)
 
 
 def kv_line(d: dict, keys: list[str]) -> str:
@@ -376,32 +397,23 @@ def main() -> int:
                                     if l.startswith("model name")), None)
     except OSError:
         pass
-    lines = []
+    fb_kinds = []  # fluidbed's kernel for each peer runs right after that peer (same machine load)
     if not args.skip_liggghts:
         r = run_liggghts(out, args)
         report["peers"].append(r)
-        lines.append(kv_line(r, ["peer", "case", "ms_per_step", "ms_per_step_min", "cpu_ms_per_step", "steps", "reps", "cores"]))
-        print(lines[-1], flush=True)
+        print(kv_line(r, ["peer", "case", "ms_per_step", "ms_per_step_min", "cpu_ms_per_step", "steps", "reps", "cores"]), flush=True)
+        fb_kinds.append("dem")
+        if args.fluidbed_bench:
+            report_fluidbed(report, run_fluidbed(out, args, ["dem"]))
     if not args.skip_openfoam:
         r = run_openfoam(out, args)
         report["peers"].append(r)
-        lines.append(kv_line(r, ["peer", "case", "ms_per_step", "ms_per_step_min", "cpu_ms_per_step", "steps", "reps", "cores"]))
-        print(lines[-1], flush=True)
-    if args.fluidbed_bench:
-        fb = run_fluidbed(out, args)
-        peers = {p["peer"]: p for p in report["peers"]}
-        for r in fb:
-            ref = peers.get("liggghts" if r["kind"] == "dem" else "pisofoam")
-            if ref:
-                # ratio = fluidbed time / peer time (wall clock; < 1 means fluidbed is faster)
-                r["peer_ms_per_step"] = ref["ms_per_step"]
-                r["ratio_to_peer"] = round(r["ms_per_step"] / ref["ms_per_step"], 3)
-                if r["threads"] == 1 and ref.get("cpu_ms_per_step"):
-                    r["peer_cpu_ms_per_step"] = ref["cpu_ms_per_step"]
-                    r["cpu_ratio_to_peer"] = round(r["cpu_ms_per_step"] / ref["cpu_ms_per_step"], 3)
-            report["peers"].append(r)
-            print(kv_line(r, ["peer", "case", "ms_per_step", "cpu_ms_per_step", "threads", "ratio_to_peer", "cpu_ratio_to_peer"]),
-                  flush=True)
+        print(kv_line(r, ["peer", "case", "ms_per_step", "ms_per_step_min", "cpu_ms_per_step", "steps", "reps", "cores"]), flush=True)
+        fb_kinds.append("gas")
+        if args.fluidbed_bench:
+            report_fluidbed(report, run_fluidbed(out, args, ["gas"]))
+    if args.fluidbed_bench and not fb_kinds:
+        report_fluidbed(report, run_fluidbed(out, args, ["dem", "gas"]))
     report["load_after"] = machine_load()
     report["total_wall_s"] = round(time.monotonic() - t0, 2)
     (out / "peers.json").write_text(json.dumps(report, indent=2) + "\n")
