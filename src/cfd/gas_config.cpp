@@ -88,6 +88,7 @@ GasConfig parse_gas_config(const ConfigReader& gas) {
   if (diagnostics.has("pressure_drop_low") || diagnostics.has("pressure_drop_high")) {
     const double low = diagnostics.number("pressure_drop_low");
     const double high = diagnostics.number("pressure_drop_high");
+    if (!(low >= 0.0)) diagnostics.fail("pressure_drop_low", "must be >= 0 (0 is the inlet)");
     if (!(high > low)) diagnostics.fail("pressure_drop_high", "must exceed pressure_drop_low");
     c.pressure_drop_heights_m = std::array<double, 2>{low, high};
   }

@@ -754,7 +754,10 @@ double GasSolver::mean_pressure_at(double z) const {
     return (1.0 - t) * layer(g.nz - 1) + t * config_.outlet_pressure_pa;
   }
   if (g.nz == 1) return layer(0);
-  const double s = std::max(z / g.dz_m - 0.5, 0.0);
+  // Below the lowest centre (down to the inlet at z = 0) the two lowest layers are extrapolated
+  // linearly: a tap at the distributor then sees the weight of the particles in the lowest
+  // half-cell too (about 3 % of the paper bed).
+  const double s = std::max(z / g.dz_m - 0.5, -0.5);
   const int k0 = std::min(static_cast<int>(s), g.nz - 2);
   const double t = s - k0;
   return (1.0 - t) * layer(k0) + t * layer(k0 + 1);
