@@ -38,9 +38,9 @@ target_link_libraries(fluidbed_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES} Ope
   nlohmann_json::nlohmann_json)
 target_compile_definitions(fluidbed_core PUBLIC ${HDF5_DEFINITIONS})
 target_compile_options(fluidbed_core PRIVATE ${FLUIDBED_WARNINGS})
-# Nothing reads errno after a square root, and honouring it puts a branch and a libm call beside
-# every sqrt in the contact loop.
-target_compile_options(fluidbed_core PUBLIC -fno-math-errno)
+# Nothing reads errno after a square root or traps on floating-point exceptions (blow-ups are found
+# by isfinite checks); honouring either keeps branches in the contact loop that stop it vectorising.
+target_compile_options(fluidbed_core PUBLIC -fno-math-errno -fno-trapping-math)
 if(FLUIDBED_NATIVE)
   target_compile_options(fluidbed_core PUBLIC -march=native)
 endif()

@@ -83,6 +83,65 @@ void DemSolver::update_neighbors(ParticleState& p) {
   }
 }
 
+namespace {
+
+// The contact law of contact_force() over a batch of contacts, written without branches (selects
+// instead) so that the loop vectorises; same formulas, so the same results up to round-off.
+void contact_forces(const ContactCoefficients& law, double dt, ContactBatch& b, std::size_t count) {
+  const double k_n = law.k_n, eta_n = law.eta_n, k_t = law.k_t, eta_t = law.eta_t, mu = law.mu;
+  const bool spring_follows_cap = k_t > 0.0;
+  const double inverse_k_t = spring_follows_cap ? 1.0 / k_t : 0.0;
+  double* __restrict nx = b.nx.data();
+  double* __restrict ny = b.ny.data();
+  double* __restrict nz = b.nz.data();
+  double* __restrict vx = b.vx.data();
+  double* __restrict vy = b.vy.data();
+  double* __restrict vz = b.vz.data();
+  double* __restrict sx = b.sx.data();
+  double* __restrict sy = b.sy.data();
+  double* __restrict sz = b.sz.data();
+  double* __restrict fx = b.fx.data();
+  double* __restrict fy = b.fy.data();
+  double* __restrict fz = b.fz.data();
+  const double* __restrict overlap = b.overlap.data();
+#pragma omp simd
+  for (std::size_t c = 0; c < count; ++c) {
+    const double vn = vx[c] * nx[c] + vy[c] * ny[c] + vz[c] * nz[c];
+    const double fn = k_n * overlap[c] + eta_n * vn;
+    const double vtx = vx[c] - vn * nx[c], vty = vy[c] - vn * ny[c], vtz = vz[c] - vn * nz[c];
+    // The old spring, turned into the current tangent plane at its old length.
+    double tx = sx[c], ty = sy[c], tz = sz[c];
+    const double old_length_sq = tx * tx + ty * ty + tz * tz;
+    const double along_normal = tx * nx[c] + ty * ny[c] + tz * nz[c];
+    tx -= along_normal * nx[c];
+    ty -= along_normal * ny[c];
+    tz -= along_normal * nz[c];
+    const double new_length_sq = tx * tx + ty * ty + tz * tz;
+    const double rescale = new_length_sq > 0.0 ? std::sqrt(old_length_sq / (new_length_sq > 0.0 ? new_length_sq : 1.0)) : 1.0;
+    tx = tx * rescale + vtx * dt;
+    ty = ty * rescale + vty * dt;
+    tz = tz * rescale + vtz * dt;
+    double ftx = -k_t * tx - eta_t * vtx, fty = -k_t * ty - eta_t * vty, ftz = -k_t * tz - eta_t * vtz;
+    const double cap = mu * std::abs(fn);
+    const double ft_size_sq = ftx * ftx + fty * fty + ftz * ftz;
+    const bool sliding = ft_size_sq > cap * cap;
+    const double shrink = sliding ? cap / std::sqrt(ft_size_sq > 0.0 ? ft_size_sq : 1.0) : 1.0;
+    ftx *= shrink;
+    fty *= shrink;
+    ftz *= shrink;
+    // Sliding: the spring keeps only the elastic part that the capped force implies.
+    const bool reset = sliding && spring_follows_cap;
+    sx[c] = reset ? -(ftx + eta_t * vtx) * inverse_k_t : tx;
+    sy[c] = reset ? -(fty + eta_t * vty) * inverse_k_t : ty;
+    sz[c] = reset ? -(ftz + eta_t * vtz) * inverse_k_t : tz;
+    fx[c] = -fn * nx[c] + ftx;
+    fy[c] = -fn * ny[c] + fty;
+    fz[c] = -fn * nz[c] + ftz;
+  }
+}
+
+}  // namespace
+
 void DemSolver::compute_forces(ParticleState& p) {
   const std::size_t n = p.size();
   const Spherocylinder& shape = settings_.shape;
@@ -110,6 +169,7 @@ void DemSolver::compute_forces(ParticleState& p) {
     {
       thread_force_.resize(static_cast<std::size_t>(threads));
       thread_torque_.resize(static_cast<std::size_t>(threads));
+      thread_batch_.resize(static_cast<std::size_t>(threads));
     }
     // Between the kicks the velocities lag the positions by half a step; the dashpots see them
     // extrapolated to the force time with the last force, which keeps the restitution second-order
@@ -138,52 +198,66 @@ void DemSolver::compute_forces(ParticleState& p) {
     const std::size_t last = block_start(thread + 1);
     double my_max_overlap = 0.0;
     std::size_t my_contacts = 0;
-    for (std::size_t i = first; i < last; ++i) {
-      const Vec3 xi = p.position[i];
-      const Vec3 ui = axes_[i];
-      const Vec3 vi = contact_velocity_[i];
-      const Vec3 wi = contact_angular_velocity_[i];
-      Vec3 force_i = Vec3::Zero();
-      Vec3 torque_i = Vec3::Zero();
-      for (std::size_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-        const int j = partners[k];
-        const Vec3& xj = p.position[j];
-        const Vec3& uj = axes_[j];
-        const auto cp = segment_closest_points(xi, ui, half, xj, uj, half);
-        if (cp.distance_squared >= contact_range_sq) {
-          // Contact ended (or never began): its history is dropped. Written only when set, so
-          // the many listed pairs that are apart do not dirty the spring array every step.
+    ContactBatch& batch = thread_batch_[static_cast<std::size_t>(thread)];
+    // Rows in blocks: first the geometry of every touching pair of the block (the fine search),
+    // then the force law over those contacts as one flat loop without branches, which the
+    // compiler vectorises, then the sums. The batch stays in the L1 cache.
+    constexpr std::size_t kRowsPerBlock = 32;
+    for (std::size_t block = first; block < last; block += kRowsPerBlock) {
+      const std::size_t block_end = std::min(last, block + kRowsPerBlock);
+      batch.resize(offsets[block_end] - offsets[block]);
+      std::size_t m = 0;
+      for (std::size_t i = block; i < block_end; ++i) {
+        const Vec3 xi = p.position[i];
+        const Vec3 ui = axes_[i];
+        const Vec3 vi = contact_velocity_[i];
+        const Vec3 wi = contact_angular_velocity_[i];
+        for (std::size_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+          const int j = partners[k];
+          const Vec3& xj = p.position[j];
+          const Vec3& uj = axes_[j];
+          const auto cp = segment_closest_points(xi, ui, half, xj, uj, half);
           Vec3& spring = pair_spring_[k];
-          if (spring.x() != 0.0 || spring.y() != 0.0 || spring.z() != 0.0) spring.setZero();
-          continue;
+          if (cp.distance_squared >= contact_range_sq) {
+            // Contact ended (or never began): its history is dropped. Written only when set, so
+            // the many listed pairs that are apart do not dirty the spring array every step.
+            if (spring.x() != 0.0 || spring.y() != 0.0 || spring.z() != 0.0) spring.setZero();
+            continue;
+          }
+          const Vec3 si = xi + cp.t1 * ui;
+          const Vec3 sj = xj + cp.t2 * uj;
+          Vec3 normal = sj - si;
+          const double distance = std::sqrt(cp.distance_squared);
+          if (distance > 1e-12 * contact_range) {
+            normal *= 1.0 / distance;
+          } else {
+            // Shafts intersect: the only meaningful normal is across both axes (or any, if parallel).
+            normal = ui.cross(uj);
+            if (normal.squaredNorm() < 1e-24) normal = ui.unitOrthogonal();
+            normal.normalize();
+          }
+          const Vec3 contact_point = 0.5 * (si + sj);
+          const Vec3 arm_i = contact_point - xi;
+          const Vec3 arm_j = contact_point - xj;
+          const Vec3 v_rel = (vi + wi.cross(arm_i)) - (contact_velocity_[j] + contact_angular_velocity_[j].cross(arm_j));
+          batch.store(m++, k, i, j, normal, contact_range - distance, arm_i, arm_j, v_rel, spring);
         }
-        const Vec3 si = xi + cp.t1 * ui;
-        const Vec3 sj = xj + cp.t2 * uj;
-        Vec3 normal = sj - si;
-        const double distance = std::sqrt(cp.distance_squared);
-        if (distance > 1e-12 * contact_range) {
-          normal *= 1.0 / distance;
-        } else {
-          // Shafts intersect: the only meaningful normal is across both axes (or any, if parallel).
-          normal = ui.cross(uj);
-          if (normal.squaredNorm() < 1e-24) normal = ui.unitOrthogonal();
-          normal.normalize();
-        }
-        const double overlap = contact_range - distance;
-        const Vec3 contact_point = 0.5 * (si + sj);
-        const Vec3 arm_i = contact_point - xi;
-        const Vec3 arm_j = contact_point - xj;
-        const Vec3 v_rel = (vi + wi.cross(arm_i)) - (contact_velocity_[j] + contact_angular_velocity_[j].cross(arm_j));
-        const Vec3 f = contact_force(law, normal, overlap, v_rel, dt, pair_spring_[k]);
-        force_i += f;
-        torque_i += arm_i.cross(f);
+      }
+      contact_forces(law, dt, batch, m);
+      for (std::size_t c = 0; c < m; ++c) {
+        const Vec3 f(batch.fx[c], batch.fy[c], batch.fz[c]);
+        const Vec3 arm_i(batch.ax_i[c], batch.ay_i[c], batch.az_i[c]);
+        const Vec3 arm_j(batch.ax_j[c], batch.ay_j[c], batch.az_j[c]);
+        pair_spring_[batch.pair[c]] = Vec3(batch.sx[c], batch.sy[c], batch.sz[c]);
+        const std::size_t i = batch.i[c];
+        const std::size_t j = batch.j[c];
+        my_force[i] += f;
+        my_torque[i] += arm_i.cross(f);
         my_force[j] -= f;
         my_torque[j] -= arm_j.cross(f);
-        my_max_overlap = std::max(my_max_overlap, overlap);
-        ++my_contacts;
+        my_max_overlap = std::max(my_max_overlap, batch.overlap[c]);
       }
-      my_force[i] += force_i;
-      my_torque[i] += torque_i;
+      my_contacts += m;
     }
 #pragma omp critical(fluidbed_contact_stats)
     {

@@ -31,6 +31,33 @@ struct ContactStats {
   double max_overlap_m = 0.0;  // deepest particle-particle or particle-wall overlap
 };
 
+// The touching pairs of a block of rows, one array per quantity (see DemSolver::compute_forces).
+struct ContactBatch {
+  std::vector<std::size_t> pair, i, j;
+  std::vector<double> nx, ny, nz, overlap, ax_i, ay_i, az_i, ax_j, ay_j, az_j, vx, vy, vz, sx, sy, sz, fx, fy, fz;
+
+  void resize(std::size_t capacity) {
+    if (pair.size() >= capacity) return;
+    for (auto* v : {&pair, &i, &j}) v->resize(capacity);
+    for (auto* v : {&nx, &ny, &nz, &overlap, &ax_i, &ay_i, &az_i, &ax_j, &ay_j, &az_j, &vx, &vy, &vz, &sx, &sy, &sz, &fx,
+                    &fy, &fz}) {
+      v->resize(capacity);
+    }
+  }
+  void store(std::size_t c, std::size_t pair_index, std::size_t particle_i, int particle_j, const Vec3& normal,
+             double overlap_m, const Vec3& arm_i, const Vec3& arm_j, const Vec3& v_rel, const Vec3& spring) {
+    pair[c] = pair_index;
+    i[c] = particle_i;
+    j[c] = static_cast<std::size_t>(particle_j);
+    nx[c] = normal.x(), ny[c] = normal.y(), nz[c] = normal.z();
+    overlap[c] = overlap_m;
+    ax_i[c] = arm_i.x(), ay_i[c] = arm_i.y(), az_i[c] = arm_i.z();
+    ax_j[c] = arm_j.x(), ay_j[c] = arm_j.y(), az_j[c] = arm_j.z();
+    vx[c] = v_rel.x(), vy[c] = v_rel.y(), vz[c] = v_rel.z();
+    sx[c] = spring.x(), sy[c] = spring.y(), sz[c] = spring.z();
+  }
+};
+
 class DemSolver {
  public:
   // The six box walls, in the order of the wall springs: x = 0, x = Lx, y = 0, y = Ly, z = 0, z = Lz.
@@ -71,6 +98,7 @@ class DemSolver {
   std::vector<Vec3> external_force_;
   // Pair forces and torques of each OpenMP thread, summed in thread order after the pair loop.
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
+  std::vector<ContactBatch> thread_batch_;
   std::vector<Vec3> contact_velocity_, contact_angular_velocity_;
   std::vector<Vec3> axes_;  // unit axis of each particle at the current orientation
   // The list before the last rebuild, kept to carry springs over (buffers reused between builds).
