@@ -37,6 +37,8 @@ target_include_directories(fluidbed_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(fluidbed_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX
   nlohmann_json::nlohmann_json)
 target_compile_definitions(fluidbed_core PUBLIC ${HDF5_DEFINITIONS})
+# The plot scripts are found in the source tree when fluidbed runs from its build folder.
+target_compile_definitions(fluidbed_core PRIVATE FLUIDBED_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 target_compile_options(fluidbed_core PRIVATE ${FLUIDBED_WARNINGS})
 if(FLUIDBED_NATIVE)
   target_compile_options(fluidbed_core PUBLIC -march=native)

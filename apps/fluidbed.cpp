@@ -7,8 +7,15 @@
 #include <cmath>
 #include <cstring>
 #include <iomanip>
+#include <array>
+#include <filesystem>
 #include <optional>
 
+#include "fluidbed/analysis/ovito_dump.hpp"
+#include "fluidbed/analysis/quicklook.hpp"
+#include "fluidbed/analysis/run_analysis.hpp"
+#include "fluidbed/analysis/sweep.hpp"
+#include "fluidbed/analysis/xdmf.hpp"
 #include "fluidbed/closures/particle_fluid_force.hpp"
 #include "fluidbed/config.hpp"
 #include "fluidbed/io/progress.hpp"
@@ -109,6 +116,82 @@ int closures_command(double reynolds, double void_fraction, std::vector<double> 
   return 0;
 }
 
+struct AnalyzeArgs {
+  std::vector<std::string> run_dirs;
+  double from = -1.0, to = -1.0;
+  std::vector<double> heights, row_y;
+  std::string source = "auto", out;
+  bool no_plots = false;
+};
+
+int analyze_command(const AnalyzeArgs& a) {
+  using namespace fluidbed;
+  namespace fs = std::filesystem;
+  AnalyzeOptions o;
+  if (a.from >= 0.0) o.from_s = a.from;
+  if (a.to >= 0.0) o.to_s = a.to;
+  if (!a.heights.empty()) o.heights_m = a.heights;
+  if (!a.row_y.empty()) o.row_y_m = std::array<double, 2>{a.row_y[0], a.row_y[1]};
+  o.source = a.source == "online" ? ProfileSource::online
+                                  : (a.source == "snapshots" ? ProfileSource::snapshots : ProfileSource::automatic);
+  if (a.run_dirs.size() > 1 && a.out.empty()) {
+    throw std::runtime_error("analyze: several run folders need --out DIR for the combined figures");
+  }
+  std::vector<RunAnalysis> runs;
+  for (const auto& d : a.run_dirs) {
+    const fs::path dir = fs::path(d).lexically_normal();
+    const std::string label = (dir.filename().empty() ? dir.parent_path() : dir).filename().string();
+    runs.push_back(analyze_run(dir, label, o));
+  }
+  const fs::path out = a.out.empty() ? fs::path(a.run_dirs.front()) / "analysis" : fs::path(a.out);
+  const AnalysisOutputs written = write_analysis(runs, out, !a.no_plots);
+  print_analysis_summary(std::cout, runs);
+  for (const auto& w : written.warnings) std::cerr << "fluidbed: warning: " << w << "\n";
+  std::cout << "written to " << out.string() << ":";
+  for (const auto& f : written.files) std::cout << " " << f.filename().string();
+  std::cout << "\n";
+  return 0;
+}
+
+int export_command(const std::string& run_dir, const std::string& format, const std::string& ovito_out) {
+  using namespace fluidbed;
+  namespace fs = std::filesystem;
+  const fs::path dir(run_dir);
+  if (format == "all" || format == "xdmf") {
+    write_xdmf(dir / kRunXdmfName, run_xdmf_frames(dir));
+    std::cout << "ParaView: " << (dir / kRunXdmfName).string() << "\n";
+  }
+  if (format == "all" || format == "ovito") {
+    const Config config = load_run_config(dir);
+    if (!config.has_particles) throw std::runtime_error(run_dir + ": no particles to export for OVITO");
+    std::vector<fs::path> frames;
+    if (fs::exists(dir / "initial.h5")) frames.push_back(dir / "initial.h5");
+    for (const auto& p : run_snapshot_series(dir)) frames.push_back(p);
+    const fs::path out = ovito_out.empty() ? dir / "particles.dump" : fs::path(ovito_out);
+    write_ovito_dump(out, frames, config.box_m);
+    std::cout << "OVITO: " << out.string() << " (" << frames.size() << " frames)\n";
+  }
+  return 0;
+}
+
+int plot_command(const std::string& snapshot, const std::string& color, const std::string& out,
+                 const std::vector<double>& slab) {
+  using namespace fluidbed;
+  QuicklookOptions o;
+  o.color = color == "orientation" ? QuicklookColor::orientation : QuicklookColor::velocity_z;
+  if (!slab.empty()) {
+    o.slab_y_min_m = slab[0];
+    o.slab_y_max_m = slab[1];
+  }
+  o.out = out.empty() ? std::filesystem::path(snapshot).replace_extension(".png") : std::filesystem::path(out);
+  const std::string warning = plot_snapshot(snapshot, o);
+  if (!warning.empty()) {
+    std::cerr << "fluidbed: error: " << warning << "\n";
+    return 1;
+  }
+  return 0;  // the script names the figure
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -142,10 +225,71 @@ int main(int argc, char** argv) {
   closures_cmd->add_option("--config", closures_config, "Take particle, gas and closure settings from this config")
       ->check(CLI::ExistingFile);
 
+  AnalyzeArgs analyze_args;
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "Time-averaged profiles (MODEL.md Eq. 15) and bed diagnostics of run folders, as CSV and PNG");
+  analyze->add_option("run_dir", analyze_args.run_dirs, "Run folder(s); several give one line each per figure")
+      ->required()->check(CLI::ExistingDirectory);
+  analyze->add_option("--from", analyze_args.from, "Start of the averaging window, s (default: the run's analysis.from)")
+      ->check(CLI::NonNegativeNumber);
+  analyze->add_option("--to", analyze_args.to, "End of the averaging window, s (default: the end of the run)")
+      ->check(CLI::NonNegativeNumber);
+  analyze->add_option("--heights", analyze_args.heights, "Heights of the profiles, m (default: the run's analysis.heights)");
+  analyze->add_option("--row-y", analyze_args.row_y, "y band of the cell row, m: Y_MIN Y_MAX (default: the run's analysis.row_y)")
+      ->expected(2);
+  analyze->add_option("--source", analyze_args.source,
+                      "auto (profiles.h5 when it covers the request, else the snapshots), online or snapshots")
+      ->check(CLI::IsMember({"auto", "online", "snapshots"}));
+  analyze->add_option("--out", analyze_args.out, "Output folder (default: RUN_DIR/analysis)");
+  analyze->add_flag("--no-plots", analyze_args.no_plots, "Write the CSVs only");
+
+  std::string sweep_file;
+  fluidbed::SweepOptions sweep_options;
+  double sweep_end = -1.0, sweep_from = -1.0, sweep_to = -1.0;
+  bool sweep_no_plots = false, sweep_no_analysis = false;
+  CLI::App* sweep = app.add_subcommand("sweep", "Run a base config under a list of overrides, then analyse them together");
+  sweep->add_option("sweep_file", sweep_file, "Sweep JSON (format: docs/analysis.md)")->required()->check(CLI::ExistingFile);
+  sweep->add_option("--jobs", sweep_options.jobs, "Runs at the same time (default 1)")->check(CLI::PositiveNumber);
+  sweep->add_option("--threads", sweep_options.threads, "Threads for all runs together, split between the jobs (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--end", sweep_end, "Simulated end time of every run, s (overrides the sweep's end_time)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--from", sweep_from, "Start of the averaging window, s")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--to", sweep_to, "End of the averaging window, s")->check(CLI::NonNegativeNumber);
+  sweep->add_flag("--no-plots", sweep_no_plots, "Write the CSVs only");
+  sweep->add_flag("--no-analysis", sweep_no_analysis, "Only run");
+
+  std::string export_dir, export_format = "all", export_ovito;
+  CLI::App* export_cmd = app.add_subcommand("export", "Viewer files of a run: run.xdmf (ParaView) and particles.dump (OVITO)");
+  export_cmd->add_option("run_dir", export_dir, "Run folder")->required()->check(CLI::ExistingDirectory);
+  export_cmd->add_option("--format", export_format, "all, xdmf or ovito")->check(CLI::IsMember({"all", "xdmf", "ovito"}));
+  export_cmd->add_option("--ovito-out", export_ovito, "OVITO dump file (default: RUN_DIR/particles.dump)");
+
+  std::string plot_file, plot_color = "vz", plot_out;
+  std::vector<double> plot_slab;
+  CLI::App* plot = app.add_subcommand("plot", "Quick-look PNG of a snapshot: side view of the bed and the gas void fraction");
+  plot->add_option("snapshot", plot_file, "Snapshot (.h5)")->required()->check(CLI::ExistingFile);
+  plot->add_option("--color", plot_color, "Colour the particles by vz or orientation")
+      ->check(CLI::IsMember({"vz", "orientation"}));
+  plot->add_option("--out", plot_out, "PNG file (default: the snapshot's name with .png)");
+  plot->add_option("--slab-y", plot_slab, "Only particles with centre y in [Y_MIN, Y_MAX], m")->expected(2);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run->parsed()) return run_command(config_path, threads, output_dir, end_time);
     if (closures_cmd->parsed()) return closures_command(reynolds, void_fraction, alphas, csv, closures_config);
+    if (analyze->parsed()) return analyze_command(analyze_args);
+    if (sweep->parsed()) {
+      if (sweep_end > 0) sweep_options.end_time_s = sweep_end;
+      if (sweep_from >= 0) sweep_options.from_s = sweep_from;
+      if (sweep_to >= 0) sweep_options.to_s = sweep_to;
+      sweep_options.plots = !sweep_no_plots;
+      sweep_options.analyze = !sweep_no_analysis;
+      sweep_options.log = &std::cout;
+      return fluidbed::run_sweep(fluidbed::load_sweep(sweep_file), sweep_options);
+    }
+    if (export_cmd->parsed()) return export_command(export_dir, export_format, export_ovito);
+    if (plot->parsed()) return plot_command(plot_file, plot_color, plot_out, plot_slab);
   } catch (const fluidbed::ConfigError& e) {
     std::cerr << "fluidbed: error: " << e.what() << "\n";
     return 2;

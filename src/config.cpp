@@ -169,6 +169,11 @@ Config parse_config(const nlohmann::json& j, const std::string& default_output_d
   } else if (root.has("coupling")) {
     root.fail("coupling", "needs gas.enabled = true and particles");
   }
+  if (config.gas.enabled && config.has_particles) {
+    config.analysis = parse_analysis_config(root.optional_child("analysis"), config.box_m);
+  } else if (root.has("analysis")) {
+    root.fail("analysis", "the profiles need gas.enabled = true and particles");
+  }
 
   const ConfigReader time = root.optional_child("time");
   config.end_time_s = time.non_negative("end", 0.0);

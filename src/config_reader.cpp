@@ -186,6 +186,20 @@ std::vector<double> ConfigReader::numbers(const std::string& key, std::size_t co
   return out;
 }
 
+std::vector<double> ConfigReader::number_list(const std::string& key, const std::vector<double>& default_value) const {
+  mark(key);
+  if (!has(key)) return default_value;
+  const auto& j = get(key);
+  if (!j.is_array() || j.empty()) fail(key, "expected an array of at least one number, got " + j.dump());
+  std::vector<double> out;
+  for (const auto& v : j) {
+    if (!v.is_number()) fail(key, "expected an array of numbers, got " + j.dump());
+    out.push_back(v.get<double>());
+    if (!std::isfinite(out.back())) fail(key, "expected finite numbers");
+  }
+  return out;
+}
+
 ConfigReader ConfigReader::child(const std::string& key) const {
   const auto& j = get(key);
   if (!j.is_object()) fail(key, "expected an object, got " + type_name(j));

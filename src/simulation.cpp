@@ -8,6 +8,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "fluidbed/analysis/run_recorder.hpp"
 #include "fluidbed/cfd/gas_solver.hpp"
 #include "fluidbed/coupling/fluid_particle_coupling.hpp"
 #include "fluidbed/dem/insertion.hpp"
@@ -263,6 +264,7 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   const std::int64_t series_every = every(config.output.timeseries_interval_s);
 
   write_snapshot(dir / "initial.h5", content(), SnapshotMetadata{0.0, 0, config_json});
+  RunRecorder recorder(config, dir, dt, dir / "initial.h5");  // profiles.h5 and run.xdmf
   if (log && summary.settle.performed) {
     const BedMetrics bed = bed_metrics(particles, config.shape, config.box_m);
     *log << "settled bed: height " << bed.height_m << " m, solid fraction " << bed.solid_fraction
@@ -304,6 +306,7 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   for (std::int64_t step = 1; step <= steps; ++step) {
     advance(step);
     const double t = static_cast<double>(step) * dt;
+    recorder.after_step(step, t, with_particles ? &particles : nullptr, gas ? &*gas : nullptr);
     if (series_every > 0 && step % series_every == 0) {
       series.add(t, with_particles ? &particles : nullptr, config.shape, with_particles ? &dem : nullptr,
                  gas ? &diagnostics : nullptr, gas ? gas_kinetic_energy(*gas, scratch) : 0.0,
@@ -313,6 +316,7 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
       char name[32];
       std::snprintf(name, sizeof name, "snapshot_%06lld.h5", static_cast<long long>(++snapshot_index));
       write_snapshot(dir / "snapshots" / name, content(), SnapshotMetadata{t, step, config_json});
+      recorder.snapshot_written(dir / "snapshots" / name);
       series.write(dir / "timeseries.csv");
     }
     if (progress) {
@@ -330,6 +334,7 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   summary.wall_time_s = seconds_since(start);
   if (progress) progress->finish(summary.simulated_time_s, steps);
   write_snapshot(dir / "final.h5", content(), SnapshotMetadata{summary.simulated_time_s, steps, config_json});
+  recorder.finish(dir / "final.h5");
   series.write(dir / "timeseries.csv");
   if (with_particles) {
     summary.max_overlap_m = dem.contact_stats().max_overlap_m;

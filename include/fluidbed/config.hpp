@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "fluidbed/analysis/analysis_config.hpp"
 #include "fluidbed/cfd/gas_config.hpp"
 #include "fluidbed/config_reader.hpp"
 #include "fluidbed/coupling/coupling_config.hpp"
@@ -76,6 +77,7 @@ struct Config {
   InitialConfig initial;
   GasConfig gas;
   CouplingConfig coupling;  // used when the gas is enabled and there are particles
+  AnalysisConfig analysis;  // time-averaged profiles, accumulated when the gas is enabled and there are particles
   double end_time_s = 0.0;
   OutputConfig output;
   nlohmann::json source;  // the config as given, stored in every output file

@@ -49,6 +49,8 @@ class ConfigReader {
   Vec3 vec3(const std::string& key, const Vec3& default_value) const;
   // An array of exactly `count` finite numbers.
   std::vector<double> numbers(const std::string& key, std::size_t count, const std::vector<double>& default_value) const;
+  // An array of at least one finite number, any length.
+  std::vector<double> number_list(const std::string& key, const std::vector<double>& default_value) const;
 
   ConfigReader child(const std::string& key) const;  // required object
   // Optional object: an absent key reads as an empty object, so defaults apply.

@@ -1,0 +1,43 @@
+#pragma once
+// What the time loop records besides snapshots and the time series: the online profile sums
+// (profiles.h5) and the viewer index of the snapshots (run.xdmf). Both files are rewritten
+// atomically at every snapshot and at the end, so a killed run leaves them consistent with the
+// snapshots on disk.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "fluidbed/analysis/profiles.hpp"
+#include "fluidbed/analysis/xdmf.hpp"
+#include "fluidbed/config.hpp"
+
+namespace fluidbed {
+
+class GasSolver;
+
+class RunRecorder {
+ public:
+  // outer_dt_s: the time loop's step (the CFD step with gas); initial_file: the run's initial.h5.
+  RunRecorder(const Config& config, std::filesystem::path run_dir, double outer_dt_s,
+              const std::filesystem::path& initial_file);
+
+  // After every outer step; samples the profiles when due (cheap: one pass over the particles).
+  void after_step(std::int64_t step, double time_s, const ParticleState* particles, const GasSolver* gas);
+  void snapshot_written(const std::filesystem::path& file);
+  void finish(const std::filesystem::path& final_file);
+
+  const ProfileAccumulator* profiles() const { return profiles_ ? &*profiles_ : nullptr; }
+
+ private:
+  void write_files();
+
+  std::filesystem::path dir_;
+  std::optional<ProfileAccumulator> profiles_;
+  std::int64_t sample_every_ = 1;
+  std::vector<XdmfFrame> frames_;
+};
+
+inline constexpr const char* kProfilesFileName = "profiles.h5";
+
+}  // namespace fluidbed

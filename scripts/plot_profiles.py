@@ -1,0 +1,82 @@
+#!/usr/bin/python3
+"""Draws the paper's profile figures (Mema et al. 2017, Figs. of v_z, eps_f and orientation)
+from the profiles.csv that `fluidbed analyze` / `fluidbed sweep` write: one figure per quantity,
+one panel per height, one line per run, against x normalised by the bed width.
+
+Writes OUT_DIR/v_z.png, OUT_DIR/eps_f.png and OUT_DIR/orientation.png.
+
+Usage: /usr/bin/python3 scripts/plot_profiles.py PROFILES_CSV [--out-dir DIR] [--dpi 130]
+"""
+import argparse
+import csv
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+QUANTITIES = [
+    ("v_z_m_s", "v_z.png", r"particle $v_z$ (m/s)", "time-averaged particle velocity along the flow (Eq. 15)", True),
+    ("eps_f", "eps_f.png", r"void fraction $\varepsilon_f$", "time-averaged void fraction", False),
+    ("uz2_minus_third", "orientation.png", r"$\langle u_z^2\rangle - 1/3$",
+     "orientation (> 0: along the flow, < 0: across it)", True),
+]
+
+
+def read(path):
+    runs = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            runs.setdefault(row["run"], []).append(row)
+    if not runs:
+        raise SystemExit(f"{path}: no rows")
+    return runs
+
+
+def num(text):
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("profiles_csv", help="profiles.csv written by fluidbed analyze or sweep")
+    parser.add_argument("--out-dir", default=None, help="folder for the PNGs (default: the CSV's folder)")
+    parser.add_argument("--dpi", type=int, default=130)
+    args = parser.parse_args()
+    runs = read(args.profiles_csv)
+    out_dir = args.out_dir or os.path.dirname(os.path.abspath(args.profiles_csv))
+    os.makedirs(out_dir, exist_ok=True)
+    heights = sorted({float(r["height_m"]) for rows in runs.values() for r in rows})
+    first = next(iter(runs.values()))[0]
+    window = f"t = {num(first['time_from_s']):g} to {num(first['time_to_s']):g} s"
+    for column, name, ylabel, title, zero_line in QUANTITIES:
+        fig, axes = plt.subplots(1, len(heights), figsize=(4.0 * len(heights), 3.4), sharey=True, squeeze=False)
+        for ax, z in zip(axes[0], heights):
+            for label, rows in runs.items():
+                sel = [r for r in rows if abs(float(r["height_m"]) - z) < 1e-12]
+                sel.sort(key=lambda r: float(r["x_over_width"]))
+                ax.plot([float(r["x_over_width"]) for r in sel], [num(r[column]) for r in sel], marker="o", ms=3.5,
+                        lw=1.2, label=label)
+            if zero_line:
+                ax.axhline(0.0, color="k", lw=0.6, ls=":")
+            ax.set_title(f"z = {z:g} m", fontsize=10)
+            ax.set_xlabel("x / width")
+            ax.set_xlim(0, 1)
+            ax.grid(alpha=0.3)
+        axes[0][0].set_ylabel(ylabel)
+        axes[0][-1].legend(fontsize=8)
+        fig.suptitle(f"{title}; {window}", fontsize=10)
+        fig.tight_layout()
+        path = os.path.join(out_dir, name)
+        fig.savefig(path, dpi=args.dpi)
+        plt.close(fig)
+        print(f"figure: {path}")
+
+
+if __name__ == "__main__":
+    main()
