@@ -69,9 +69,7 @@ def main():
     else:
         values = np.degrees(np.arccos(np.clip(np.abs(uz), 0.0, 1.0)))
         cmap, norm, label = "viridis", plt.Normalize(0.0, 90.0), "angle of axis to vertical (deg)"
-    # Line width in points that matches the rod width on the axes' scale.
-    points_per_m = height_in * 72.0 * 0.7 / zmax
-    lines = LineCollection(segments, array=values, cmap=cmap, norm=norm, linewidths=max(0.3, width_m * points_per_m),
+    lines = LineCollection(segments, array=values, cmap=cmap, norm=norm, linewidths=1.0,
                            capstyle="round", alpha=0.85)
     ax.add_collection(lines)
     ax.set_xlim(0, lx)
@@ -98,6 +96,10 @@ def main():
         fig.colorbar(mesh, ax=g, label=r"$\varepsilon_f$", shrink=0.8)
     fig.suptitle(f"{args.title}  t = {gmeta.get('time_s', math.nan):.4g} s", fontsize=10)
     fig.tight_layout()
+    # Now that the layout is fixed, set the line width in points to the rod width on the axes' scale.
+    fig.canvas.draw()
+    axes_height_pt = ax.get_window_extent().height * 72.0 / fig.dpi
+    lines.set_linewidth(max(0.3, width_m * axes_height_pt / zmax))
     fig.savefig(args.out, dpi=args.dpi)
     print(f"figure: {args.out}")
 

@@ -1,0 +1,176 @@
+// Sweeps: override merging, one folder per run, finished runs kept, interrupted runs redone.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "fluidbed/analysis/bed_diagnostics.hpp"
+#include "fluidbed/analysis/sweep.hpp"
+#include "fluidbed/config_reader.hpp"
+#include "fluidbed/io/subprocess.hpp"
+
+namespace fluidbed {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class SweepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("fluidbed_sweep_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  // A DEM-only base (20 rods falling for end seconds): cheap enough for several runs per test.
+  fs::path dem_base(double end = 0.002) {
+    return write("base.json", R"({
+      "domain": {"size": [0.03, 0.03, 0.06]},
+      "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
+                    "initial": {"type": "generate", "count": 20, "region": {"min": [0, 0, 0.01], "max": [0.03, 0.03, 0.05]},
+                                "settle": {"enabled": false}}},
+      "time": {"end": )" + std::to_string(end) + R"(}})");
+  }
+  std::string sweep_text(const std::string& extra = "") {
+    return R"({"base": ")" + (dir_ / "base.json").string() + R"(", "output_dir": ")" + (dir_ / "out").string() +
+           R"(", )" + extra + R"( "runs": [
+             {"name": "a", "override": {"particles.initial.seed": 1}},
+             {"name": "b", "label": "seed two", "override": {"particles": {"initial": {"seed": 2}}}}]})";
+  }
+  int sweep(const fs::path& file, const std::string& args, std::string* output) {
+    const std::string command = std::string(FLUIDBED_BINARY) + " sweep " + file.string() + " " + args + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::array<char, 4096> buffer{};
+    output->clear();
+    while (fgets(buffer.data(), buffer.size(), pipe)) *output += buffer.data();
+    const int status = pclose(pipe);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  fs::path dir_;
+};
+
+TEST(SweepMerge, DottedKeysExpandIntoObjects) {
+  const json patch = json::parse(R"({"a.b.c": 1, "a.b.d": 2, "x": {"y.z": 3}, "plain": [1, 2]})");
+  EXPECT_EQ(expand_dotted_keys(patch),
+            json::parse(R"({"a": {"b": {"c": 1, "d": 2}}, "x": {"y": {"z": 3}}, "plain": [1, 2]})"));
+}
+
+TEST_F(SweepTest, OverridesMergeIntoTheBaseAsAMergePatch) {
+  write("base.json", R"({"coupling": {"lift": "none", "satellite_points": 32}, "gas": {"diagnostics": {"x": 1}, "dt": 1e-4},
+                         "time": {"end": 18.0}, "output": {"dir": "runs/paper_none"}})");
+  const fs::path file = write("s.json", R"({"base": ")" + (dir_ / "base.json").string() + R"(", "output_dir": "runs/sw",
+    "end_time": 0.05, "common": {"gas.dt": 2e-4},
+    "runs": [{"name": "h", "override": {"coupling": {"lift": "hoerner"}, "gas": {"diagnostics": null}}}]})");
+  const SweepSpec spec = load_sweep(file);
+  const json c = merged_run_config(spec, spec.runs[0]);
+  EXPECT_EQ(c["coupling"]["lift"], "hoerner");
+  EXPECT_EQ(c["coupling"]["satellite_points"], 32);  // untouched keys stay
+  EXPECT_FALSE(c["gas"].contains("diagnostics"));    // null deletes (RFC 7386)
+  EXPECT_DOUBLE_EQ(c["gas"]["dt"].get<double>(), 2e-4);
+  EXPECT_DOUBLE_EQ(c["time"]["end"].get<double>(), 0.05);
+  EXPECT_EQ(c["output"]["dir"], "runs/sw/h");
+  EXPECT_EQ(spec.runs[0].label, "h");
+}
+
+TEST_F(SweepTest, BadSweepFilesNameTheKey) {
+  dem_base();
+  auto message = [&](const std::string& text) {
+    try {
+      load_sweep(write("bad.json", text));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string base = R"("base": ")" + (dir_ / "base.json").string() + R"(")";
+  EXPECT_NE(message("{" + base + R"(, "runs": [{"name": "a"}], "runz": []})").find("runz: unknown key"), std::string::npos);
+  EXPECT_NE(message("{" + base + R"(, "runs": [{"name": "a"}, {"name": "a"}]})").find("used twice"), std::string::npos);
+  EXPECT_NE(message("{" + base + R"(, "runs": [{"name": "../x"}]})").find("runs[0].name"), std::string::npos);
+  EXPECT_NE(message("{" + base + R"(, "runs": []})").find("runs"), std::string::npos);
+  // A bad override is found before anything runs, exit 2.
+  const fs::path file = write("s.json", "{" + base + R"(, "output_dir": ")" + (dir_ / "out").string() +
+                                            R"(", "runs": [{"name": "a", "override": {"dem.dtt": 1}}]})");
+  std::string output;
+  EXPECT_EQ(sweep(file, "", &output), 2) << output;
+  EXPECT_NE(output.find("sweep run a: config: dem.dtt: unknown key"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "a"));
+}
+
+TEST_F(SweepTest, RunsEachInItsFolderAndResumes) {
+  dem_base();
+  const fs::path file = write("s.json", sweep_text());
+  std::string output;
+  ASSERT_EQ(sweep(file, "--jobs 2 --threads 2 --no-analysis", &output), 0) << output;
+  for (const char* run : {"a", "b"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "out" / run / "final.h5")) << run;
+    EXPECT_TRUE(fs::exists(dir_ / "out" / run / "run.log")) << run;
+  }
+  const json a = json::parse(std::ifstream(dir_ / "out/a/config.json"));
+  EXPECT_EQ(a["particles"]["initial"]["seed"], 1);
+  const auto a_time = fs::last_write_time(dir_ / "out/a/final.h5");
+  // An interrupted run has no final.h5: it is redone, the finished one kept.
+  fs::remove(dir_ / "out/b/final.h5");
+  ASSERT_EQ(sweep(file, "--no-analysis", &output), 0) << output;
+  EXPECT_NE(output.find("a: finished earlier, kept"), std::string::npos) << output;
+  EXPECT_NE(output.find("b: unfinished, run again"), std::string::npos) << output;
+  EXPECT_EQ(fs::last_write_time(dir_ / "out/a/final.h5"), a_time);
+  EXPECT_TRUE(fs::exists(dir_ / "out/b/final.h5"));
+  // A changed sweep (here the end time) redoes the runs it changes.
+  ASSERT_EQ(sweep(file, "--no-analysis --end 0.001", &output), 0) << output;
+  EXPECT_NE(output.find("a: its config changed since it ran, run again"), std::string::npos) << output;
+}
+
+TEST_F(SweepTest, InterruptedSweepStopsAndLeavesTheRunUnfinished) {
+  dem_base(30.0);  // the runs would take minutes
+  const fs::path file = write("s.json", sweep_text());
+  const pid_t pid = spawn_process({FLUIDBED_BINARY, "sweep", file.string(), "--no-analysis"}, dir_ / "sweep.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!fs::exists(dir_ / "out/a/initial.h5") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(wait_process(pid), 130);
+  const SweepSpec spec = load_sweep(file);
+  EXPECT_EQ(sweep_run_state(dir_ / "out/a", merged_run_config(spec, spec.runs[0])), SweepRunState::unfinished);
+  EXPECT_EQ(sweep_run_state(dir_ / "out/b", merged_run_config(spec, spec.runs[1])), SweepRunState::not_started);
+}
+
+TEST_F(SweepTest, CombinedAnalysisHasALinePerRun) {
+  write("base.json", R"({
+    "domain": {"size": [0.04, 0.04, 0.12]},
+    "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
+                  "initial": {"count": 60, "region": {"min": [0, 0, 0.005], "max": [0.04, 0.04, 0.06]},
+                              "settle": {"enabled": false}}},
+    "gas": {"enabled": true, "cells": [4, 4, 12], "inlet_velocity": 1.0},
+    "analysis": {"heights": [0.015, 0.035], "row_y": [0.02, 0.03]},
+    "time": {"end": 0.01}})");
+  const fs::path file = write("s.json", R"({"base": ")" + (dir_ / "base.json").string() + R"(", "output_dir": ")" +
+                                            (dir_ / "out").string() + R"(", "analysis": {"from": 0},
+    "runs": [{"name": "none", "label": "no lift", "override": {"coupling.lift": "none"}},
+             {"name": "zastawny", "override": {"coupling.lift": "zastawny"}}]})");
+  std::string output;
+  ASSERT_EQ(sweep(file, "--jobs 2 --threads 2 --no-plots", &output), 0) << output;
+  for (const char* f : {"v_z.csv", "eps_f.csv", "orientation.csv", "profiles.csv", "bed_diagnostics.csv"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "out/analysis" / f)) << f;
+  }
+  const CsvTable vz = read_csv_table(dir_ / "out/analysis/v_z.csv");
+  EXPECT_TRUE(vz.has("no lift"));
+  EXPECT_TRUE(vz.has("zastawny"));
+}
+
+}  // namespace
+}  // namespace fluidbed
