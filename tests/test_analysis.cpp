@@ -325,6 +325,29 @@ TEST_F(ShortCoupledRun, XdmfIsWellFormedAndItsDatasetsExist) {
   EXPECT_EQ(written, xdmf_text(run_xdmf_frames(out())));
 }
 
+// A restart at the fourth snapshot (t = 0.02 s) takes back the XDMF frames up to it and the profile
+// blocks that end before it. This profiles.h5 is the end-of-run one, whose block [0.02, 0.03) also
+// holds the sample at 0.025 s, so that block goes too (a checkpoint written with the snapshot keeps it).
+TEST_F(ShortCoupledRun, RecorderResumesAtASnapshot) {
+  const fs::path copy = *dir_ / "copy";
+  fs::remove_all(copy);
+  fs::copy(out(), copy, fs::copy_options::recursive);
+  const Config config = load_run_config(copy);
+  RunRecorder recorder(config, copy, config.gas.dt_s, copy / "initial.h5");
+  EXPECT_EQ(recorder.resume_from(200, 0.02), "dropped 3 profile block(s) of " + (copy / "profiles.h5").string() +
+                                                 " after the restart time");
+  ASSERT_NE(recorder.profiles(), nullptr);
+  const ProfileSums online = recorder.profiles()->window(0.0, 1.0);
+  const ProfileSums offline = profile_sums_from_snapshots(run_snapshot_series(copy), recorder.profiles()->layout(), 0.0, 0.015);
+  EXPECT_EQ(online.samples, 3);
+  EXPECT_EQ(online.particle_count, offline.particle_count);
+  EXPECT_EQ(ProfileAccumulator::read(copy / "profiles.h5").blocks().size(), 2u);
+  std::ifstream in(copy / kRunXdmfName);
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xml.find("snapshot_000004.h5"), std::string::npos);
+  EXPECT_EQ(xml.find("snapshot_000005.h5"), std::string::npos);
+}
+
 TEST_F(ShortCoupledRun, OvitoDumpHasAFramePerSnapshot) {
   const fs::path dump = *dir_ / "particles.dump";
   write_ovito_dump(dump, run_snapshot_series(out()), Vec3(0.04, 0.04, 0.12));

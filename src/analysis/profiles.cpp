@@ -183,6 +183,12 @@ void ProfileAccumulator::add_sample(const ParticleState& particles, const std::v
   add_profile_sample(blocks_.back().sums, layout_, particles, void_fraction, time_s);
 }
 
+void ProfileAccumulator::append_block(const Block& b) {
+  if (b.sums.particle_count.size() != layout_.slots()) throw std::logic_error("ProfileAccumulator: block of another layout");
+  if (!blocks_.empty() && b.index <= blocks_.back().index) throw std::logic_error("ProfileAccumulator: blocks out of order");
+  blocks_.push_back(b);
+}
+
 ProfileSums ProfileAccumulator::window(double from_s, double to_s) const {
   ProfileSums total(layout_.slots());
   for (const Block& b : blocks_) {

@@ -1,5 +1,6 @@
 #include "fluidbed/analysis/run_recorder.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fluidbed/cfd/gas_solver.hpp"
@@ -17,8 +18,8 @@ RunRecorder::RunRecorder(const Config& config, std::filesystem::path run_dir, do
     profiles_.emplace(ProfileLayout::make(grid, config.analysis), config.analysis.block_s,
                       static_cast<double>(sample_every_) * outer_dt_s);
   }
+  // Nothing is written yet: a restarted run first takes back the files of the earlier part.
   frames_.push_back(describe_snapshot(initial_file, dir_));
-  write_files();
 }
 
 void RunRecorder::after_step(std::int64_t step, double time_s, const ParticleState* particles, const GasSolver* gas) {
@@ -36,6 +37,34 @@ void RunRecorder::finish(const std::filesystem::path& final_file) {
   // final.h5 repeats the last snapshot when the end falls on a snapshot time; one frame per time.
   if (last.step > frames_.back().step) frames_.push_back(std::move(last));
   write_files();
+}
+
+std::string RunRecorder::resume_from(std::int64_t step, double time_s) {
+  std::vector<XdmfFrame> frames;
+  for (auto& f : run_xdmf_frames(dir_)) {
+    if (f.step <= step) frames.push_back(std::move(f));
+  }
+  if (!frames.empty()) frames_ = std::move(frames);
+  std::string note;
+  const auto file = dir_ / kProfilesFileName;
+  if (profiles_ && std::filesystem::exists(file)) {
+    ProfileAccumulator old = ProfileAccumulator::read(file);
+    if (!old.layout().same_cells(profiles_->layout()) || old.block_s() != profiles_->block_s()) {
+      note = file.string() + " was accumulated with other analysis settings: the profiles start again at the restart";
+    } else {
+      const double tolerance = 1e-9 * std::max(1.0, std::abs(time_s));
+      ProfileAccumulator kept(old.layout(), old.block_s(), old.sample_interval_s());
+      std::size_t dropped = 0;
+      for (const auto& b : old.blocks()) {
+        if (b.sums.time_last_s <= time_s + tolerance) kept.append_block(b);
+        else ++dropped;
+      }
+      if (dropped > 0) note = "dropped " + std::to_string(dropped) + " profile block(s) of " + file.string() + " after the restart time";
+      profiles_ = std::move(kept);
+    }
+  }
+  write_files();
+  return note;
 }
 
 void RunRecorder::write_files() {

@@ -87,6 +87,7 @@ class ProfileAccumulator {
     ProfileSums sums;
   };
   const std::vector<Block>& blocks() const { return blocks_; }
+  void append_block(const Block& b);  // blocks must come in time order (a restart's carried-over sums)
 
   // Sum of the blocks whose samples all lie in [from_s, to_s]; blocks cut by an edge are left out.
   ProfileSums window(double from_s, double to_s) const;

@@ -1,11 +1,12 @@
 #pragma once
 // What the time loop records besides snapshots and the time series: the online profile sums
 // (profiles.h5) and the viewer index of the snapshots (run.xdmf). Both files are rewritten
-// atomically at every snapshot and at the end, so a killed run leaves them consistent with the
-// snapshots on disk.
+// atomically at every snapshot and at the end (not at construction), so a killed run leaves them
+// consistent with the snapshots on disk.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "fluidbed/analysis/profiles.hpp"
@@ -26,6 +27,12 @@ class RunRecorder {
   void after_step(std::int64_t step, double time_s, const ParticleState* particles, const GasSolver* gas);
   void snapshot_written(const std::filesystem::path& file);
   void finish(const std::filesystem::path& final_file);
+
+  // For a run restarted at (step, time_s) in the same folder: takes back the XDMF frames up to that
+  // step and the profile blocks of profiles.h5 whose samples all precede it (a block that runs past
+  // the restart is dropped, so a restart from a snapshot time loses nothing when the checkpoint and
+  // profiles.h5 were written together). Returns a note for the log; empty when nothing was dropped.
+  std::string resume_from(std::int64_t step, double time_s);
 
   const ProfileAccumulator* profiles() const { return profiles_ ? &*profiles_ : nullptr; }
 
