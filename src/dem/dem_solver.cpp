@@ -206,42 +206,56 @@ void DemSolver::compute_forces(ParticleState& p) {
     for (std::size_t block = first; block < last; block += kRowsPerBlock) {
       const std::size_t block_end = std::min(last, block + kRowsPerBlock);
       batch.resize(offsets[block_end] - offsets[block]);
+      // Fine search. About half the listed pairs touch, so a branch on it would mispredict half
+      // the time: the pair is written to the batch either way and kept by advancing the count.
       std::size_t m = 0;
       for (std::size_t i = block; i < block_end; ++i) {
         const Vec3 xi = p.position[i];
         const Vec3 ui = axes_[i];
-        const Vec3 vi = contact_velocity_[i];
-        const Vec3 wi = contact_angular_velocity_[i];
         for (std::size_t k = offsets[i]; k < offsets[i + 1]; ++k) {
           const int j = partners[k];
-          const Vec3& xj = p.position[j];
-          const Vec3& uj = axes_[j];
-          const auto cp = segment_closest_points(xi, ui, half, xj, uj, half);
+          const auto cp = segment_closest_points(xi, ui, half, p.position[j], axes_[j], half);
+          const bool touching = cp.distance_squared < contact_range_sq;
+          batch.pair[m] = k;
+          batch.i[m] = i;
+          batch.j[m] = static_cast<std::size_t>(j);
+          batch.t1[m] = cp.t1;
+          batch.t2[m] = cp.t2;
+          batch.overlap[m] = cp.distance_squared;  // the distance squared until the geometry pass
+          m += touching;
+          // Contact ended (or never began): its history is dropped. Written only when set (rare),
+          // so the listed pairs that are apart do not dirty the spring array every step.
           Vec3& spring = pair_spring_[k];
-          if (cp.distance_squared >= contact_range_sq) {
-            // Contact ended (or never began): its history is dropped. Written only when set, so
-            // the many listed pairs that are apart do not dirty the spring array every step.
-            if (spring.x() != 0.0 || spring.y() != 0.0 || spring.z() != 0.0) spring.setZero();
-            continue;
-          }
-          const Vec3 si = xi + cp.t1 * ui;
-          const Vec3 sj = xj + cp.t2 * uj;
-          Vec3 normal = sj - si;
-          const double distance = std::sqrt(cp.distance_squared);
-          if (distance > 1e-12 * contact_range) {
-            normal *= 1.0 / distance;
-          } else {
-            // Shafts intersect: the only meaningful normal is across both axes (or any, if parallel).
-            normal = ui.cross(uj);
-            if (normal.squaredNorm() < 1e-24) normal = ui.unitOrthogonal();
-            normal.normalize();
-          }
-          const Vec3 contact_point = 0.5 * (si + sj);
-          const Vec3 arm_i = contact_point - xi;
-          const Vec3 arm_j = contact_point - xj;
-          const Vec3 v_rel = (vi + wi.cross(arm_i)) - (contact_velocity_[j] + contact_angular_velocity_[j].cross(arm_j));
-          batch.store(m++, k, i, j, normal, contact_range - distance, arm_i, arm_j, v_rel, spring);
+          const bool set = (spring.x() != 0.0) | (spring.y() != 0.0) | (spring.z() != 0.0);
+          const bool stale = (!touching) & set;
+          if (stale) spring.setZero();
         }
+      }
+      // Contact geometry of the touching pairs.
+      for (std::size_t c = 0; c < m; ++c) {
+        const std::size_t i = batch.i[c], j = batch.j[c];
+        const Vec3& xi = p.position[i];
+        const Vec3& ui = axes_[i];
+        const Vec3& xj = p.position[j];
+        const Vec3& uj = axes_[j];
+        const Vec3 si = xi + batch.t1[c] * ui;
+        const Vec3 sj = xj + batch.t2[c] * uj;
+        Vec3 normal = sj - si;
+        const double distance = std::sqrt(batch.overlap[c]);
+        if (distance > 1e-12 * contact_range) {
+          normal *= 1.0 / distance;
+        } else {
+          // Shafts intersect: the only meaningful normal is across both axes (or any, if parallel).
+          normal = ui.cross(uj);
+          if (normal.squaredNorm() < 1e-24) normal = ui.unitOrthogonal();
+          normal.normalize();
+        }
+        const Vec3 contact_point = 0.5 * (si + sj);
+        const Vec3 arm_i = contact_point - xi;
+        const Vec3 arm_j = contact_point - xj;
+        const Vec3 v_rel = (contact_velocity_[i] + contact_angular_velocity_[i].cross(arm_i)) -
+                           (contact_velocity_[j] + contact_angular_velocity_[j].cross(arm_j));
+        batch.store(c, normal, contact_range - distance, arm_i, arm_j, v_rel, pair_spring_[batch.pair[c]]);
       }
       contact_forces(law, dt, batch, m);
       for (std::size_t c = 0; c < m; ++c) {

@@ -34,21 +34,18 @@ struct ContactStats {
 // The touching pairs of a block of rows, one array per quantity (see DemSolver::compute_forces).
 struct ContactBatch {
   std::vector<std::size_t> pair, i, j;
-  std::vector<double> nx, ny, nz, overlap, ax_i, ay_i, az_i, ax_j, ay_j, az_j, vx, vy, vz, sx, sy, sz, fx, fy, fz;
+  std::vector<double> t1, t2, nx, ny, nz, overlap, ax_i, ay_i, az_i, ax_j, ay_j, az_j, vx, vy, vz, sx, sy, sz, fx, fy, fz;
 
   void resize(std::size_t capacity) {
     if (pair.size() >= capacity) return;
     for (auto* v : {&pair, &i, &j}) v->resize(capacity);
-    for (auto* v : {&nx, &ny, &nz, &overlap, &ax_i, &ay_i, &az_i, &ax_j, &ay_j, &az_j, &vx, &vy, &vz, &sx, &sy, &sz, &fx,
+    for (auto* v : {&t1, &t2, &nx, &ny, &nz, &overlap, &ax_i, &ay_i, &az_i, &ax_j, &ay_j, &az_j, &vx, &vy, &vz, &sx, &sy, &sz, &fx,
                     &fy, &fz}) {
       v->resize(capacity);
     }
   }
-  void store(std::size_t c, std::size_t pair_index, std::size_t particle_i, int particle_j, const Vec3& normal,
-             double overlap_m, const Vec3& arm_i, const Vec3& arm_j, const Vec3& v_rel, const Vec3& spring) {
-    pair[c] = pair_index;
-    i[c] = particle_i;
-    j[c] = static_cast<std::size_t>(particle_j);
+  void store(std::size_t c, const Vec3& normal, double overlap_m, const Vec3& arm_i, const Vec3& arm_j, const Vec3& v_rel,
+             const Vec3& spring) {
     nx[c] = normal.x(), ny[c] = normal.y(), nz[c] = normal.z();
     overlap[c] = overlap_m;
     ax_i[c] = arm_i.x(), ay_i[c] = arm_i.y(), az_i[c] = arm_i.z();
