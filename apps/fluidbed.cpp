@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iomanip>
@@ -11,14 +12,25 @@
 
 #include "fluidbed/closures/particle_fluid_force.hpp"
 #include "fluidbed/config.hpp"
+#include "fluidbed/interrupt.hpp"
+#include "fluidbed/io/checkpoint.hpp"
 #include "fluidbed/io/progress.hpp"
 #include "fluidbed/simulation.hpp"
 #include "fluidbed/version.hpp"
 
 namespace {
 
-int run_command(const std::string& config_path, int threads, const std::string& output_dir, double end_time) {
+struct RunArguments {
+  std::string config_path, output_dir, resume_dir, restart_file;
+  int threads = 0;
+  double end_time = -1.0;
+};
+
+int run_command(const RunArguments& args) {
   using namespace fluidbed;
+  const std::string& config_path = args.config_path;
+  const double end_time = args.end_time;
+  const int threads = args.threads;
   Config config = load_config(config_path);
   if (end_time >= 0.0) {
     config.end_time_s = end_time;
@@ -26,15 +38,31 @@ int run_command(const std::string& config_path, int threads, const std::string& 
   }
   if (threads > 0) omp_set_num_threads(threads);
   RunOptions options;
-  if (!output_dir.empty()) options.output_dir = output_dir;
+  if (!args.output_dir.empty()) options.output_dir = args.output_dir;
+  if (!args.resume_dir.empty()) {
+    options.output_dir = args.resume_dir;
+    options.resume_from = std::filesystem::path(args.resume_dir) / kCheckpointFileName;
+  }
+  if (!args.restart_file.empty()) options.resume_from = args.restart_file;
+  options.catch_signals = true;
   options.log = &std::cout;
   options.terminal = ProgressReporter::stdout_is_terminal();
   std::cout << "fluidbed " << kVersion << " (" << kGitCommit << "), " << omp_get_max_threads()
             << " thread(s), config " << config_path << "\n";
   const RunSummary s = run_simulation(config, options);
+  if (s.interrupted_by != 0) {
+    std::cout << std::flush;
+    std::cerr << "fluidbed: interrupted by " << signal_name(s.interrupted_by) << " at t = " << s.simulated_time_s
+              << " s; checkpoint written to " << s.checkpoint.string() << "; continue with: fluidbed run "
+              << config_path << " --resume " << s.output_dir.string();
+    if (end_time >= 0.0) std::cerr << " --end " << end_time;
+    std::cerr << "\n";
+    return 128 + s.interrupted_by;
+  }
   std::cout << "done: " << s.steps << (config.gas.enabled ? " CFD steps, " : " DEM steps, ") << s.simulated_time_s << " s simulated in " << s.wall_time_s
             << " s wall";
-  if (s.wall_time_s > 0 && s.steps > 0) std::cout << " (" << static_cast<double>(s.steps) / s.wall_time_s << " steps/s)";
+  const std::int64_t steps_run = s.steps - std::max<std::int64_t>(0, s.resumed_from_step);
+  if (s.wall_time_s > 0 && steps_run > 0) std::cout << " (" << static_cast<double>(steps_run) / s.wall_time_s << " steps/s)";
   if (config.has_particles) {
     std::cout << "\nbed height " << s.bed.height_m << " m, deepest overlap " << s.max_overlap_m << " m ("
               << 100.0 * s.max_overlap_m / config.shape.width() << " % of the width)";
@@ -116,16 +144,23 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(fluidbed::kVersion) + " (" + fluidbed::kGitCommit + ")");
   app.require_subcommand(1);
 
-  std::string config_path, output_dir;
-  int threads = 0;
+  RunArguments run_args;
   CLI::App* run = app.add_subcommand("run", "Run a simulation from a JSON config (keys: docs/config.md)");
-  run->add_option("config", config_path, "JSON config file")->required()->check(CLI::ExistingFile);
-  run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+  run->add_option("config", run_args.config_path, "JSON config file")->required()->check(CLI::ExistingFile);
+  run->add_option("--threads", run_args.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::PositiveNumber);
-  run->add_option("--output", output_dir, "Output folder (overrides output.dir in the config)");
-  double end_time = -1.0;
-  run->add_option("--end", end_time, "Simulated end time, s (overrides time.end in the config)")
+  CLI::Option* output = run->add_option("--output", run_args.output_dir, "Output folder (overrides output.dir in the config)");
+  run->add_option("--end", run_args.end_time, "Simulated end time, s (overrides time.end in the config)")
       ->check(CLI::NonNegativeNumber);
+  CLI::Option* resume = run->add_option("--resume", run_args.resume_dir,
+                                        "Continue the run in this folder from its checkpoint.h5 (same config; "
+                                        "time.end and output may differ)")
+                            ->check(CLI::ExistingDirectory);
+  CLI::Option* restart = run->add_option("--restart", run_args.restart_file,
+                                         "Continue from this checkpoint file, writing to --output or output.dir")
+                             ->check(CLI::ExistingFile);
+  resume->excludes(output);
+  resume->excludes(restart);
 
   double reynolds = 0.0, void_fraction = 1.0;
   std::vector<double> alphas;
@@ -144,11 +179,19 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run->parsed()) return run_command(config_path, threads, output_dir, end_time);
+    if (run->parsed()) return run_command(run_args);
     if (closures_cmd->parsed()) return closures_command(reynolds, void_fraction, alphas, csv, closures_config);
   } catch (const fluidbed::ConfigError& e) {
     std::cerr << "fluidbed: error: " << e.what() << "\n";
     return 2;
+  } catch (const fluidbed::BlowUpError& e) {
+    std::cout << std::flush;
+    std::cerr << "fluidbed: error: " << e.what() << "\n";
+    return 3;
+  } catch (const fluidbed::InterruptedError& e) {
+    std::cout << std::flush;
+    std::cerr << "fluidbed: " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const std::exception& e) {
     std::cerr << "fluidbed: error: " << e.what() << "\n";
     return 1;

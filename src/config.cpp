@@ -180,6 +180,7 @@ Config parse_config(const nlohmann::json& j, const std::string& default_output_d
   config.output.progress_interval_s = output.positive("progress_interval", 1.0);
   const double outer_dt = config.gas.enabled ? config.gas.dt_s : config.dem.dt_s;
   config.output.timeseries_interval_s = output.positive("timeseries_interval", 10.0 * outer_dt);
+  config.output.checkpoint_interval_s = output.non_negative("checkpoint_interval", config.output.checkpoint_interval_s);
   output.reject_unknown_keys();
 
   root.reject_unknown_keys();

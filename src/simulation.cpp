@@ -1,5 +1,7 @@
 #include "fluidbed/simulation.hpp"
 
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,10 +13,13 @@
 #include "fluidbed/cfd/gas_solver.hpp"
 #include "fluidbed/coupling/fluid_particle_coupling.hpp"
 #include "fluidbed/dem/insertion.hpp"
+#include "fluidbed/interrupt.hpp"
 #include "fluidbed/io/atomic_file.hpp"
+#include "fluidbed/io/checkpoint.hpp"
 #include "fluidbed/io/particle_csv.hpp"
 #include "fluidbed/io/progress.hpp"
 #include "fluidbed/io/snapshot.hpp"
+#include "fluidbed/stability.hpp"
 
 namespace fluidbed {
 
@@ -66,6 +71,19 @@ void check_inside_box(const ParticleState& p, const Spherocylinder& shape, const
   }
 }
 
+// Hand-made or foreign states may have particles inside one another, which the springs would
+// fire apart at absurd speeds.
+void check_no_overlaps(const ParticleState& p, const Spherocylinder& shape, const Vec3& box, const std::string& source) {
+  const auto deepest = deepest_pair_overlap(p, shape, box);
+  if (!deepest || deepest->overlap_m <= kInputOverlapFraction * shape.width()) return;
+  std::ostringstream os;
+  os << source << ": particles " << p.id[deepest->i] << " and " << p.id[deepest->j] << " (at "
+     << vec_text(p.position[deepest->i]) << " and " << vec_text(p.position[deepest->j]) << " m) overlap by "
+     << deepest->overlap_m << " m, " << 100.0 * deepest->overlap_m / shape.width() << " % of the width (at most "
+     << 100.0 * kInputOverlapFraction << " % allowed)";
+  throw RunError(os.str());
+}
+
 void settle(const Config& config, DemSolver& dem, ParticleState& p, SettleReport& report, std::ostream* log,
             bool terminal) {
   const SettleConfig& s = config.initial.settle;
@@ -84,6 +102,12 @@ void settle(const Config& config, DemSolver& dem, ParticleState& p, SettleReport
     t = static_cast<double>(step) * dt;
     if (step % check_every != 0) continue;
     energy = translational_kinetic_energy(p, config.shape) + rotational_kinetic_energy(p, config.shape);
+    if (const int signal = interrupt_signal()) {
+      throw InterruptedError(std::string("interrupted by ") + signal_name(signal) +
+                                 " while settling, before t = 0: no checkpoint (run again to start over)",
+                             signal);
+    }
+    if (auto problem = check_particles(p, dem.contact_stats(), config, t)) throw BlowUpError("settling: " + *problem);
     if (t >= s.min_time_s && energy < s.kinetic_energy_J) break;
     if (t >= s.max_time_s) {
       std::ostringstream os;
@@ -141,6 +165,7 @@ ParticleState prepare_initial_state(const Config& config, DemSolver& dem, Settle
       check_same_shape(snap.shape, config.shape, file);
       p = std::move(snap.particles);
       check_inside_box(p, config.shape, config.box_m, file);
+      check_no_overlaps(p, config.shape, config.box_m, file);
       if (log) *log << "read " << p.size() << " particles from " << file << "\n";
       break;
     }
@@ -152,6 +177,7 @@ ParticleState prepare_initial_state(const Config& config, DemSolver& dem, Settle
         throw RunError(std::string("particles.initial.file: ") + e.what());
       }
       check_inside_box(p, config.shape, config.box_m, file);
+      check_no_overlaps(p, config.shape, config.box_m, file);
       if (log) *log << "read " << p.size() << " particles from " << file << "\n";
       break;
     }
@@ -192,6 +218,9 @@ class TimeSeries {
     }
     write_text_file_atomically(file, header + "\n" + rows_);
   }
+  // The rows so far, for checkpoints (a resumed run rewrites the file from them).
+  const std::string& rows() const { return rows_; }
+  void restore(std::string rows) { rows_ = std::move(rows); }
 
  private:
   bool gas_;
@@ -206,6 +235,32 @@ double gas_kinetic_energy(const GasSolver& gas, CellVectorField& scratch) {
     sum += eps[c] * (scratch.x[c] * scratch.x[c] + scratch.y[c] * scratch.y[c] + scratch.z[c] * scratch.z[c]);
   }
   return 0.5 * gas.config().density_kg_m3 * gas.grid().cell_volume_m3() * sum;
+}
+
+// A checkpoint to resume from: readable, of this config, and not past its end.
+Checkpoint open_checkpoint(const Config& config, const std::filesystem::path& file, std::int64_t steps,
+                           std::ostream* log) {
+  Checkpoint c;
+  try {
+    c = read_checkpoint(file);
+  } catch (const std::runtime_error& e) {
+    throw RunError(std::string("cannot resume: ") + e.what());
+  }
+  check_resume_config(config.source, c.config_json, file.string());
+  if (c.step > steps) {
+    std::ostringstream os;
+    os << "cannot resume: " << file.string() << " is at t = " << c.time_s << " s, past time.end = "
+       << config.end_time_s << " s (give a later --end)";
+    throw RunError(os.str());
+  }
+  if (log) {
+    *log << "resuming from " << file.string() << " at t = " << c.time_s << " s (step " << c.step << ")\n";
+    if (c.threads != omp_get_max_threads()) {
+      *log << "note: the checkpoint was written with " << c.threads << " thread(s), this run uses "
+           << omp_get_max_threads() << ": the continuation is not bit-identical to the uninterrupted run\n";
+    }
+  }
+  return c;
 }
 
 }  // namespace
@@ -224,13 +279,32 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   } catch (const std::runtime_error& e) {
     throw RunError(std::string("output folder ") + dir.string() + " is not writable: " + e.what());
   }
+  // From here on SIGINT/SIGTERM ask for a checkpoint and a clean stop.
+  std::optional<InterruptHandlers> interrupts;
+  if (options.catch_signals) interrupts.emplace();
+  if (log) {
+    if (const auto warning = dem_time_step_warning(config)) *log << "warning: " << *warning << "\n";
+  }
 
-  // State: particles (unless gas-only), the gas (if enabled), and what couples them.
+  // The outer step is the CFD step when there is gas (with its DEM substeps), else the DEM step.
   const bool with_particles = config.has_particles;
   const bool with_gas = config.gas.enabled;
+  const int substeps = config.coupling.dem_steps_per_cfd_step;
+  const double dt = with_gas ? config.gas.dt_s : config.dem.dt_s;
+  const auto steps = static_cast<std::int64_t>(std::llround(config.end_time_s / dt));
+  auto every = [&](double interval) {
+    return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / dt)) : std::int64_t{0};
+  };
+  const std::int64_t snapshot_every = every(config.output.snapshot_interval_s);
+  const std::int64_t series_every = every(config.output.timeseries_interval_s);
+  const std::int64_t checkpoint_every = every(config.output.checkpoint_interval_s);
+  std::optional<Checkpoint> resumed;
+  if (options.resume_from) resumed = open_checkpoint(config, *options.resume_from, steps, log);
+
+  // State: particles (unless gas-only), the gas (if enabled), and what couples them.
   DemSolver dem(DemSettings::from_config(config));
   ParticleState particles;
-  if (with_particles) {
+  if (with_particles && !resumed) {
     particles = prepare_initial_state(config, dem, summary.settle, log, options.terminal);
     dem.initialize(particles);
   }
@@ -241,10 +315,14 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
     if (with_particles) {
       coupling.emplace(config.coupling, config.shape,
                        closures::FluidProperties{config.gas.density_kg_m3, config.gas.viscosity_pa_s}, gas->grid());
-      gas->initialise_void_fraction(coupling->update_void_fraction(particles));
-    } else {
+      if (!resumed) gas->initialise_void_fraction(coupling->update_void_fraction(particles));
+    } else if (!resumed) {
       gas->initialise_void_fraction(std::vector<double>(gas->grid().cell_count(), 1.0));
     }
+  }
+  if (resumed) {
+    restore_checkpoint(*resumed, options.resume_from->string(), with_particles ? &particles : nullptr,
+                       with_particles ? &dem : nullptr, gas ? &*gas : nullptr);
   }
   std::vector<Vec3>* hydrodynamic_force = coupling ? &dem.external_force() : nullptr;
   auto content = [&]() {
@@ -252,17 +330,18 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
                            gas ? &*gas : nullptr};
   };
 
-  // The outer step is the CFD step when there is gas (with its DEM substeps), else the DEM step.
-  const int substeps = config.coupling.dem_steps_per_cfd_step;
-  const double dt = with_gas ? config.gas.dt_s : config.dem.dt_s;
-  const auto steps = static_cast<std::int64_t>(std::llround(config.end_time_s / dt));
-  auto every = [&](double interval) {
-    return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / dt)) : std::int64_t{0};
-  };
-  const std::int64_t snapshot_every = every(config.output.snapshot_interval_s);
-  const std::int64_t series_every = every(config.output.timeseries_interval_s);
-
-  write_snapshot(dir / "initial.h5", content(), SnapshotMetadata{0.0, 0, config_json});
+  TimeSeries series(with_gas);
+  std::int64_t snapshot_index = 0, first_step = 0;
+  if (resumed) {
+    first_step = resumed->step;
+    snapshot_index = resumed->snapshot_index;
+    summary.pressure_iterations = resumed->pressure_iterations;
+    summary.resumed_from_step = first_step;
+    series.restore(std::move(resumed->timeseries_rows));
+    resumed.reset();  // the state lives in the solvers now
+  } else {
+    write_snapshot(dir / "initial.h5", content(), SnapshotMetadata{0.0, 0, config_json});
+  }
   if (log && summary.settle.performed) {
     const BedMetrics bed = bed_metrics(particles, config.shape, config.box_m);
     *log << "settled bed: height " << bed.height_m << " m, solid fraction " << bed.solid_fraction
@@ -271,13 +350,13 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
          << static_cast<double>(summary.settle.steps) / summary.settle.wall_time_s << " steps/s)\n";
   }
 
-  TimeSeries series(with_gas);
   GasStepDiagnostics diagnostics;
   CellVectorField scratch;
   std::optional<ProgressReporter> progress;
-  if (log && steps > 0) progress.emplace(*log, "run", config.end_time_s, config.output.progress_interval_s, options.terminal);
+  if (log && steps > first_step) {
+    progress.emplace(*log, "run", config.end_time_s, config.output.progress_interval_s, options.terminal);
+  }
   const auto start = Clock::now();
-  std::int64_t snapshot_index = 0;
   // One outer step: MODEL.md section 4, a line per stage.
   auto advance = [&](std::int64_t step) {
     if (!gas) {
@@ -301,19 +380,67 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
     for (int sub = 0; sub < substeps; ++sub) dem.step(particles);
   };
 
-  for (std::int64_t step = 1; step <= steps; ++step) {
-    advance(step);
+  // Numerical health after an outer step. The particle check is one pass over the particles:
+  // every CFD step (before the coupling reads the positions), every 10 steps in DEM-only runs.
+  const std::int64_t particle_check_every = with_gas ? 1 : 10;
+  auto health = [&](std::int64_t step, double t) -> std::optional<std::string> {
+    if (gas) {
+      if (auto problem = check_gas(*gas, diagnostics, config, t)) return problem;
+    }
+    if (with_particles && (step % particle_check_every == 0 || step == steps)) {
+      return check_particles(particles, dem.contact_stats(), config, t);
+    }
+    return std::nullopt;
+  };
+  // The state that blew up goes to blowup.h5 for inspection; the run stops.
+  auto blow_up = [&](std::int64_t step, const std::string& message) {
+    write_snapshot(dir / kBlowUpSnapshotName, content(),
+                   SnapshotMetadata{static_cast<double>(step) * dt, step, config_json});
+    series.write(dir / "timeseries.csv");
+    throw BlowUpError(message + "; the last state is in " + (dir / kBlowUpSnapshotName).string());
+  };
+  auto save_checkpoint = [&](std::int64_t step) {
+    Checkpoint c = capture_checkpoint(with_particles ? &particles : nullptr, with_particles ? &dem : nullptr,
+                                      gas ? &*gas : nullptr);
+    c.config_json = config_json;
+    c.step = step;
+    c.time_s = static_cast<double>(step) * dt;
+    c.snapshot_index = snapshot_index;
+    c.pressure_iterations = summary.pressure_iterations;
+    c.timeseries_rows = series.rows();
+    summary.checkpoint = dir / kCheckpointFileName;
+    write_checkpoint(summary.checkpoint, c);
+  };
+
+  for (std::int64_t step = first_step + 1; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;
+    try {
+      advance(step);
+    } catch (const GasSolverError& e) {
+      blow_up(step, explain_gas_failure(*gas, e.what(), config, t));
+    }
+    if (const auto problem = health(step, t)) blow_up(step, *problem);
     if (series_every > 0 && step % series_every == 0) {
       series.add(t, with_particles ? &particles : nullptr, config.shape, with_particles ? &dem : nullptr,
                  gas ? &diagnostics : nullptr, gas ? gas_kinetic_energy(*gas, scratch) : 0.0,
                  gas ? gas->inlet_velocity() : 0.0);
     }
     if (snapshot_every > 0 && step % snapshot_every == 0) {
-      char name[32];
+      char name[40];
       std::snprintf(name, sizeof name, "snapshot_%06lld.h5", static_cast<long long>(++snapshot_index));
       write_snapshot(dir / "snapshots" / name, content(), SnapshotMetadata{t, step, config_json});
       series.write(dir / "timeseries.csv");
+    }
+    const int signal = interrupt_signal();
+    if (signal || (checkpoint_every > 0 && step % checkpoint_every == 0 && step < steps)) save_checkpoint(step);
+    if (signal) {
+      series.write(dir / "timeseries.csv");
+      if (progress) progress->finish(t, step, std::string("interrupted by ") + signal_name(signal));
+      summary.interrupted_by = signal;
+      summary.steps = step;
+      summary.simulated_time_s = t;
+      summary.wall_time_s = seconds_since(start);
+      return summary;
     }
     if (progress) {
       std::string extra;
@@ -331,6 +458,8 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   if (progress) progress->finish(summary.simulated_time_s, steps);
   write_snapshot(dir / "final.h5", content(), SnapshotMetadata{summary.simulated_time_s, steps, config_json});
   series.write(dir / "timeseries.csv");
+  // The end is a checkpoint too, so a finished run can be extended (--resume with a later --end).
+  save_checkpoint(steps);
   if (with_particles) {
     summary.max_overlap_m = dem.contact_stats().max_overlap_m;
     summary.neighbor_builds = dem.neighbor_list().builds();

@@ -64,6 +64,7 @@ struct OutputConfig {
   double snapshot_interval_s = 0.0;  // 0: only the final state
   double progress_interval_s = 1.0;  // wall-clock seconds between progress lines
   double timeseries_interval_s = 0.0;  // simulated time between time-series rows (0: 10 outer steps)
+  double checkpoint_interval_s = 0.1;  // simulated time between checkpoints (0: only at the end and on a signal)
 };
 
 struct Config {

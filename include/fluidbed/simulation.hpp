@@ -20,10 +20,31 @@ class RunError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The run stopped because it blew up numerically; blowup.h5 in the run folder holds the state.
+class BlowUpError : public RunError {
+ public:
+  using RunError::RunError;
+};
+
+// SIGINT/SIGTERM arrived before the time loop began (while settling): nothing to checkpoint.
+class InterruptedError : public RunError {
+ public:
+  InterruptedError(const std::string& what, int signal) : RunError(what), signal_(signal) {}
+  int signal() const { return signal_; }
+
+ private:
+  int signal_;
+};
+
 struct RunOptions {
   std::optional<std::filesystem::path> output_dir;  // overrides output.dir
   std::ostream* log = nullptr;                      // progress and reports; nullptr: silent
   bool terminal = false;                            // redraw progress in place
+  // Continue from this checkpoint instead of preparing the initial state.
+  std::optional<std::filesystem::path> resume_from;
+  // SIGINT/SIGTERM write a checkpoint and end the run (RunSummary::interrupted_by) instead of
+  // killing it. Off by default: a library caller may have its own handlers.
+  bool catch_signals = false;
 };
 
 struct SettleReport {
@@ -44,7 +65,12 @@ struct RunSummary {
   BedMetrics bed;                 // at the end
   std::int64_t pressure_iterations = 0;  // summed over the run
   GasStepDiagnostics last_gas_step;
+  int interrupted_by = 0;  // the signal that stopped the run early (checkpoint written), 0 if none
+  std::int64_t resumed_from_step = -1;  // the checkpoint's step, -1 for a fresh run
+  std::filesystem::path checkpoint;     // the last checkpoint written (empty if none)
 };
+
+inline constexpr const char* kBlowUpSnapshotName = "blowup.h5";
 
 // Particles of the config's initial state; generated beds are inserted and settled (using dem).
 ParticleState prepare_initial_state(const Config& config, DemSolver& dem, SettleReport& report, std::ostream* log,

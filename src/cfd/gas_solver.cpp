@@ -759,4 +759,60 @@ double GasSolver::mean_pressure_at(double z) const {
   return (1.0 - t) * layer(k0) + t * layer(k0 + 1);
 }
 
+GasPersistentState GasSolver::persistent_state() const {
+  GasPersistentState s;
+  s.time_s = time_s_;
+  s.steps = steps_;
+  s.inlet_velocity_m_s = config_.inlet_velocity_m_s;
+  s.u_m_s = u_;
+  s.v_m_s = v_;
+  s.w_m_s = w_;
+  s.pressure_pa = p_;
+  s.void_fraction = eps_;
+  s.void_fraction_old = eps_old_;
+  s.beta_kg_m3_s = beta_particles_;
+  s.beta_particle_velocity = beta_vp_;
+  s.source_n_m3 = source_;
+  s.clamped_cells = clamped_cells_;
+  return s;
+}
+
+void GasSolver::restore_persistent_state(const GasPersistentState& s) {
+  const std::size_t n = grid_.cell_count();
+  auto faces = [](const std::vector<double>& a, const std::vector<double>& b, const char* what) {
+    if (a.size() != b.size()) {
+      throw std::invalid_argument(std::string("GasSolver: restored ") + what + " has " + std::to_string(a.size()) +
+                                  " values, the grid has " + std::to_string(b.size()) + " faces");
+    }
+  };
+  faces(s.u_m_s, u_, "x-face velocity");
+  faces(s.v_m_s, v_, "y-face velocity");
+  faces(s.w_m_s, w_, "z-face velocity");
+  check_size(s.pressure_pa, n, "restored pressure");
+  check_size(s.void_fraction, n, "restored void fraction");
+  check_size(s.void_fraction_old, n, "restored old void fraction");
+  check_size(s.beta_kg_m3_s, n, "restored beta");
+  for (const CellVectorField* f : {&s.beta_particle_velocity, &s.source_n_m3}) {
+    check_size(f->x, n, "restored coupling field");
+    check_size(f->y, n, "restored coupling field");
+    check_size(f->z, n, "restored coupling field");
+  }
+  time_s_ = s.time_s;
+  steps_ = s.steps;
+  config_.inlet_velocity_m_s = s.inlet_velocity_m_s;
+  u_ = s.u_m_s;
+  v_ = s.v_m_s;
+  w_ = s.w_m_s;
+  p_ = s.pressure_pa;
+  eps_ = s.void_fraction;
+  eps_old_ = s.void_fraction_old;
+  beta_particles_ = s.beta_kg_m3_s;
+  beta_vp_ = s.beta_particle_velocity;
+  source_ = s.source_n_m3;
+  clamped_cells_ = s.clamped_cells;
+  // Face values of eps_f follow from the cell values; every step recomputes them first, but
+  // set_velocity() reads them between steps.
+  prepare_faces(false);
+}
+
 }  // namespace fluidbed

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "fluidbed/dem/integrator.hpp"
 #include "fluidbed/dem/segment_distance.hpp"
@@ -263,6 +265,62 @@ double DemSolver::contact_potential_energy(const ParticleState& p) const {
     }
   }
   return energy;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checkpoint state (persistent_state / restore_persistent_state). Kept together here, against
+// the current internals (Verlet list + per-pair springs), so a change of the neighbour storage
+// only has to rewrite this block.
+// ---------------------------------------------------------------------------------------------
+
+DemPersistentState DemSolver::persistent_state() const {
+  DemPersistentState s;
+  s.list_offsets = neighbors_.offsets();
+  s.list_partners = neighbors_.partners();
+  s.list_end_a_m = neighbors_.end_a_at_build();
+  s.list_end_b_m = neighbors_.end_b_at_build();
+  s.list_skin_m = neighbors_.skin();
+  s.list_builds = neighbors_.builds();
+  s.pair_spring_m = pair_spring_;
+  s.wall_spring_m = wall_spring_;
+  s.external_force_n = external_force_;
+  s.stats = stats_;
+  return s;
+}
+
+void DemSolver::restore_persistent_state(ParticleState& p, const DemPersistentState& s) {
+  const std::size_t n = p.size();
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("DEM state: " + what);
+  };
+  require(s.list_offsets.size() == n + 1, "neighbour list offsets do not match the particle count");
+  require(s.list_offsets.front() == 0 && std::is_sorted(s.list_offsets.begin(), s.list_offsets.end()) &&
+              s.list_offsets.back() == s.list_partners.size(),
+          "neighbour list offsets are not a valid CSR index");
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = s.list_offsets[i]; k < s.list_offsets[i + 1]; ++k) {
+      const int j = s.list_partners[k];
+      // The pair loop reads particle j unchecked and the spring merge needs ascending partners.
+      require(j > static_cast<int>(i) && static_cast<std::size_t>(j) < n &&
+                  (k == s.list_offsets[i] || s.list_partners[k - 1] < j),
+              "neighbour list partner out of range or out of order");
+    }
+  }
+  require(s.list_end_a_m.size() == n && s.list_end_b_m.size() == n, "rebuild reference has the wrong size");
+  require(s.pair_spring_m.size() == s.list_partners.size(), "pair springs do not match the neighbour list");
+  require(s.wall_spring_m.size() == n * kWallSlotsPerParticle, "wall springs do not match the particle count");
+  require(s.external_force_n.size() == n, "external forces do not match the particle count");
+  neighbors_.restore(s.list_offsets, s.list_partners, s.list_end_a_m, s.list_end_b_m, s.list_skin_m, s.list_builds);
+  pair_spring_ = s.pair_spring_m;
+  wall_spring_ = s.wall_spring_m;
+  external_force_ = s.external_force_n;
+  stats_ = s.stats;
+  const std::size_t pairs = neighbors_.pair_count();
+  pair_force_.resize(pairs);
+  pair_torque_i_.resize(pairs);
+  pair_torque_j_.resize(pairs);
+  pair_touching_.resize(pairs);
+  update_axes(p);
 }
 
 }  // namespace fluidbed

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "fluidbed/dem/segment_distance.hpp"
 
@@ -103,6 +104,16 @@ bool NeighborList::needs_rebuild(const ParticleState& p, const std::vector<Vec3>
               (b - end_b_at_build_[i]).squaredNorm() > limit_sq);
   }
   return moved != 0;
+}
+
+void NeighborList::restore(std::vector<std::size_t> offsets, std::vector<int> partners, std::vector<Vec3> end_a,
+                           std::vector<Vec3> end_b, double skin_m, std::size_t builds) {
+  offsets_ = std::move(offsets);
+  partners_ = std::move(partners);
+  end_a_at_build_ = std::move(end_a);
+  end_b_at_build_ = std::move(end_b);
+  skin_m_ = skin_m;
+  builds_ = builds;
 }
 
 }  // namespace fluidbed

@@ -69,6 +69,15 @@ Handle create_file(const std::filesystem::path& path) {
   return f;
 }
 
+void close_file(Handle& file, const std::filesystem::path& path) {
+  const hid_t id = file.release();
+  if (id < 0) return;
+  const herr_t flushed = H5Fflush(id, H5F_SCOPE_LOCAL);
+  // Objects still open would keep the file open past H5Fclose; the callers close theirs first.
+  const herr_t closed = H5Fclose(id);
+  if (flushed < 0 || closed < 0) fail("cannot finish writing " + path.string() + " (disk full?)");
+}
+
 Handle open_file_read_only(const std::filesystem::path& path) {
   silence_library_errors();
   if (!std::filesystem::exists(path)) fail(path.string() + ": no such file");
@@ -121,6 +130,17 @@ std::vector<double> read_doubles(hid_t parent, const std::string& name, const st
 std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name, const std::vector<hsize_t>& expected,
                                       const std::string& file) {
   return read_dataset<std::int64_t>(parent, name, H5T_NATIVE_INT64, expected, file);
+}
+
+void write_text(hid_t parent, const std::string& name, const std::string& text) {
+  write_dataset(parent, name, H5T_NATIVE_UCHAR, text.data(), {static_cast<hsize_t>(text.size())});
+}
+
+std::string read_text(hid_t parent, const std::string& name, const std::string& file) {
+  const auto dims = dataset_dims(parent, name, file);
+  if (dims.size() != 1) fail(file + ": dataset " + name + " must be one-dimensional text");
+  const auto bytes = read_dataset<unsigned char>(parent, name, H5T_NATIVE_UCHAR, dims, file);
+  return std::string(bytes.begin(), bytes.end());
 }
 
 void write_attribute(hid_t object, const std::string& name, double value) {

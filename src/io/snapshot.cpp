@@ -33,8 +33,8 @@ void check_finite(const std::vector<double>& values, const std::string& file, co
 
 void write_snapshot(const std::filesystem::path& file, const SnapshotContent& content, const SnapshotMetadata& metadata) {
   AtomicFile out(file);
+  h5::Handle f = h5::create_file(out.temporary_path());
   {
-    h5::Handle f = h5::create_file(out.temporary_path());
     h5::write_attribute(f.id(), "format", std::string(kSnapshotFormat));
     h5::write_attribute(f.id(), "format_version", static_cast<std::int64_t>(kSnapshotFormatVersion));
     h5::write_attribute(f.id(), "time", metadata.time_s);
@@ -47,7 +47,7 @@ void write_snapshot(const std::filesystem::path& file, const SnapshotContent& co
       write_gas_fields(g.id(), *content.gas);
     }
     if (!content.particles) {
-      f.reset();
+      h5::close_file(f, out.temporary_path());
       out.commit();
       return;
     }
@@ -95,7 +95,8 @@ void write_snapshot(const std::filesystem::path& file, const SnapshotContent& co
     if (content.hydrodynamic_force) {
       h5::write_doubles(g.id(), "hydrodynamic_force", flatten(*content.hydrodynamic_force).data(), {n, 3});
     }
-  }  // every handle closed, the file flushed, before it is renamed into place
+  }  // every group closed, so the file itself closes (and flushes) here
+  h5::close_file(f, out.temporary_path());
   out.commit();
 }
 

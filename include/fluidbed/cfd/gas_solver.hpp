@@ -52,6 +52,20 @@ struct GasStepDiagnostics {
   int clamped_cells = 0;             // cells whose eps_f was raised to eps_min
 };
 
+// Everything a step reads that the constructor does not set up again from the config: what a
+// checkpoint must hold for a continued run to repeat the uninterrupted one bit for bit.
+struct GasPersistentState {
+  double time_s = 0.0;
+  long steps = 0;
+  double inlet_velocity_m_s = 0.0;          // superficial; changed by ramps
+  std::vector<double> u_m_s, v_m_s, w_m_s;  // face velocities (MacGrid face indices)
+  std::vector<double> pressure_pa;          // also the start of the next pressure solve
+  std::vector<double> void_fraction, void_fraction_old;  // eps_f and the eps_f of d eps/dt
+  std::vector<double> beta_kg_m3_s;         // particle drag coefficient per cell
+  CellVectorField beta_particle_velocity, source_n_m3;  // beta v_p and the explicit source
+  int clamped_cells = 0;
+};
+
 class GasSolver {
  public:
   // box_m: the domain [0,Lx]x[0,Ly]x[0,Lz]; gravity_m_s2: usually (0,0,-9.81).
@@ -105,6 +119,11 @@ class GasSolver {
 
   // Sets the velocity field (e.g. an initial condition); the inlet face is kept at U/eps.
   void set_velocity(const std::vector<double>& u, const std::vector<double>& v, const std::vector<double>& w);
+
+  // Checkpoints: the state between two steps, and putting it back into a solver built from the
+  // same config. restore throws std::invalid_argument if an array has the wrong size.
+  GasPersistentState persistent_state() const;
+  void restore_persistent_state(const GasPersistentState& state);
 
  private:
   double face_gradient(int c, int i, int j, int k, const std::vector<double>& p) const;

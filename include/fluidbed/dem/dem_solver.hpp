@@ -29,6 +29,22 @@ struct ContactStats {
   double max_overlap_m = 0.0;  // deepest particle-particle or particle-wall overlap
 };
 
+// Everything a DEM step reads that is neither in ParticleState nor in the settings: what a
+// checkpoint must hold for a continued run to repeat the uninterrupted one bit for bit.
+struct DemPersistentState {
+  // Verlet half list (CSR: partners of particle i are list_partners[list_offsets[i] .. [i+1]))
+  std::vector<std::size_t> list_offsets;
+  std::vector<int> list_partners;
+  // Shaft end points at the last list build, m: the reference of the rebuild criterion.
+  std::vector<Vec3> list_end_a_m, list_end_b_m;
+  double list_skin_m = 0.0;
+  std::size_t list_builds = 0;
+  std::vector<Vec3> pair_spring_m;  // tangential spring per listed pair, m
+  std::vector<Vec3> wall_spring_m;  // DemSolver::kWallSlotsPerParticle per particle, m
+  std::vector<Vec3> external_force_n;  // the held coupling force per particle, N
+  ContactStats stats;
+};
+
 class DemSolver {
  public:
   // The six box walls, in the order of the wall springs: x = 0, x = Lx, y = 0, y = Ly, z = 0, z = Lz.
@@ -51,6 +67,12 @@ class DemSolver {
   const NeighborList& neighbor_list() const { return neighbors_; }
   // Elastic energy stored in the normal and tangential springs of all current contacts.
   double contact_potential_energy(const ParticleState& p) const;
+
+  // Checkpoints. restore_persistent_state replaces initialize() for a state saved together with
+  // its particles (forces included): the next step() then does what it would have done in the
+  // run that saved it. Throws std::invalid_argument if the sizes do not fit the particles.
+  DemPersistentState persistent_state() const;
+  void restore_persistent_state(ParticleState& p, const DemPersistentState& state);
 
  private:
   void update_axes(const ParticleState& p);

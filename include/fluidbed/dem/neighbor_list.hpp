@@ -24,6 +24,14 @@ class NeighborList {
   const std::vector<std::size_t>& offsets() const { return offsets_; }
   const std::vector<int>& partners() const { return partners_; }
   std::size_t builds() const { return builds_; }
+  double skin() const { return skin_m_; }
+  // Shaft end points at the last build: the reference of the rebuild criterion.
+  const std::vector<Vec3>& end_a_at_build() const { return end_a_at_build_; }
+  const std::vector<Vec3>& end_b_at_build() const { return end_b_at_build_; }
+  // Puts back a list saved from end_*_at_build(), offsets() and partners() (checkpoints), so the
+  // continued run rebuilds at the same steps and sums pairs in the same order.
+  void restore(std::vector<std::size_t> offsets, std::vector<int> partners, std::vector<Vec3> end_a,
+               std::vector<Vec3> end_b, double skin_m, std::size_t builds);
 
  private:
   std::vector<std::size_t> offsets_;

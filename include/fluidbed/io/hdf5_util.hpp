@@ -23,6 +23,12 @@ class Handle {
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
   hid_t id() const { return id_; }
+  // Gives up ownership without closing (for closes whose result must be checked).
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
   void reset() {
     if (id_ >= 0 && close_) close_(id_);
     id_ = H5I_INVALID_HID;
@@ -36,6 +42,9 @@ class Handle {
 void silence_library_errors();
 
 Handle create_file(const std::filesystem::path& path);
+// Closes a file being written and reports a failed flush: with a full disk the error often shows
+// only here, not at the writes, and a file that did not close cleanly must not be renamed into place.
+void close_file(Handle& file, const std::filesystem::path& path);
 Handle open_file_read_only(const std::filesystem::path& path);
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name, const std::string& file_for_errors);
@@ -47,6 +56,9 @@ void write_int64s(hid_t parent, const std::string& name, const std::int64_t* dat
 std::vector<hsize_t> dataset_dims(hid_t parent, const std::string& name, const std::string& file_for_errors);
 std::vector<double> read_doubles(hid_t parent, const std::string& name, const std::vector<hsize_t>& expected_dims,
                                  const std::string& file_for_errors);
+// Text of any length as a one-dimensional byte dataset (attributes are limited to 64 KiB).
+void write_text(hid_t parent, const std::string& name, const std::string& text);
+std::string read_text(hid_t parent, const std::string& name, const std::string& file_for_errors);
 std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name,
                                       const std::vector<hsize_t>& expected_dims, const std::string& file_for_errors);
 
