@@ -272,6 +272,9 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   std::error_code error;
   std::filesystem::create_directories(dir / "snapshots", error);
   if (error) throw RunError("output folder " + dir.string() + ": cannot create (" + error.message() + ")");
+  // Leftovers of a run killed while writing: never read, but they would pile up.
+  remove_stale_temporaries(dir);
+  remove_stale_temporaries(dir / "snapshots");
   std::ostream* log = options.log;
   const std::string config_json = config.source.dump(2);
   try {

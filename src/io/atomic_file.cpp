@@ -5,7 +5,10 @@
 #include <system_error>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 namespace fluidbed {
 
@@ -37,7 +40,7 @@ bool sync_path(const std::filesystem::path& path, int flags) {
 
 void AtomicFile::commit() {
   if (!sync_path(temporary_, O_RDONLY)) {
-    throw std::runtime_error("cannot write " + temporary_.string() + " to disk (disk full?)");
+    throw std::runtime_error("cannot write " + destination_.string() + " to disk (disk full?)");
   }
   std::error_code error;
   std::filesystem::rename(temporary_, destination_, error);
@@ -51,14 +54,33 @@ void AtomicFile::commit() {
   sync_path(folder, O_RDONLY | O_DIRECTORY);
 }
 
+std::size_t remove_stale_temporaries(const std::filesystem::path& folder) {
+  std::error_code error;
+  std::size_t removed = 0;
+  for (std::filesystem::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    // .NAME.PID.tmp: the PID is the part between the last two dots.
+    if (name.size() < 6 || name[0] != '.' || name.compare(name.size() - 4, 4, ".tmp") != 0) continue;
+    const std::size_t dot = name.rfind('.', name.size() - 5);
+    if (dot == std::string::npos || dot == 0) continue;
+    const std::string pid_text = name.substr(dot + 1, name.size() - 4 - dot - 1);
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    std::error_code ignored;
+    if (std::filesystem::remove(it->path(), ignored)) ++removed;
+  }
+  return removed;
+}
+
 void write_text_file_atomically(const std::filesystem::path& destination, const std::string& text) {
   AtomicFile file(destination);
   {
     std::ofstream out(file.temporary_path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + file.temporary_path().string());
+    if (!out) throw std::runtime_error("cannot write " + destination.string() + " (folder missing or not writable?)");
     out << text;
     out.close();
-    if (!out) throw std::runtime_error("write failed (disk full?): " + file.temporary_path().string());
+    if (!out) throw std::runtime_error("cannot write " + destination.string() + " (disk full?)");
   }
   file.commit();
 }

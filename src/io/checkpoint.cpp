@@ -91,15 +91,23 @@ nlohmann::json resume_relevant(nlohmann::json j) {
 std::string first_difference(const nlohmann::json& a, const nlohmann::json& b, const std::string& path) {
   if (a == b) return "";
   if (a.is_object() && b.is_object()) {
+    // An absent object reads as an empty one, so the message names the leaf that differs.
+    static const nlohmann::json empty = nlohmann::json::object();
     for (auto it = a.begin(); it != a.end(); ++it) {
       const std::string key = path.empty() ? it.key() : path + "." + it.key();
-      if (!b.contains(it.key())) return key;
-      const std::string d = first_difference(*it, b.at(it.key()), key);
+      const nlohmann::json& other = b.contains(it.key()) ? b.at(it.key()) : (it->is_object() ? empty : nlohmann::json());
+      if (!b.contains(it.key()) && !it->is_object()) return key;
+      const std::string d = first_difference(*it, other, key);
       if (!d.empty()) return d;
     }
     for (auto it = b.begin(); it != b.end(); ++it) {
-      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
+      if (a.contains(it.key())) continue;
+      const std::string key = path.empty() ? it.key() : path + "." + it.key();
+      if (!it->is_object()) return key;
+      const std::string d = first_difference(empty, *it, key);
+      if (!d.empty()) return d;
     }
+    return "";
   }
   return path.empty() ? "(top level)" : path;
 }
@@ -138,7 +146,7 @@ Checkpoint capture_checkpoint(const ParticleState* p, const DemSolver* dem, cons
 
 void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   AtomicFile out(file);
-  h5::Handle f = h5::create_file(out.temporary_path());
+  h5::Handle f = h5::create_file_in_memory(out.temporary_path());
   {
     h5::write_attribute(f.id(), "format", std::string(kCheckpointFormat));
     h5::write_attribute(f.id(), "format_version", static_cast<std::int64_t>(kCheckpointFormatVersion));
@@ -213,7 +221,7 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
       write_cell_vector(g.id(), "source", s.source_n_m3);
     }
   }  // every group closed, so the file itself closes (and flushes) here
-  h5::close_file(f, out.temporary_path());
+  h5::close_file(f, out.temporary_path(), out.destination());
   out.commit();
 }
 

@@ -1,5 +1,10 @@
 #include "fluidbed/io/hdf5_util.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 namespace fluidbed::h5 {
@@ -69,13 +74,47 @@ Handle create_file(const std::filesystem::path& path) {
   return f;
 }
 
-void close_file(Handle& file, const std::filesystem::path& path) {
+Handle create_file_in_memory(const std::filesystem::path& path) {
+  silence_library_errors();
+  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  // Grown 1 MiB at a time; no backing store: the disk is touched only by close_file.
+  if (access.id() < 0 || H5Pset_fapl_core(access.id(), 1 << 20, 0) < 0) fail("HDF5: cannot set up an in-memory file");
+  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id()), H5Fclose);
+  if (f.id() < 0) fail("HDF5: cannot create the in-memory file for " + path.string());
+  return f;
+}
+
+void close_file(Handle& file, const std::filesystem::path& path, const std::filesystem::path& destination) {
   const hid_t id = file.release();
   if (id < 0) return;
-  const herr_t flushed = H5Fflush(id, H5F_SCOPE_LOCAL);
-  // Objects still open would keep the file open past H5Fclose; the callers close theirs first.
-  const herr_t closed = H5Fclose(id);
-  if (flushed < 0 || closed < 0) fail("cannot finish writing " + path.string() + " (disk full?)");
+  std::vector<char> image;
+  bool ok = H5Fflush(id, H5F_SCOPE_LOCAL) >= 0;
+  const ssize_t size = ok ? H5Fget_file_image(id, nullptr, 0) : -1;
+  if (size > 0) {
+    image.resize(static_cast<std::size_t>(size));
+    ok = H5Fget_file_image(id, image.data(), image.size()) == size;
+  } else {
+    ok = false;
+  }
+  ok = H5Fclose(id) >= 0 && ok;
+  if (!ok) fail("HDF5: cannot assemble " + destination.string());
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    fail("cannot write " + destination.string() + ": " + std::strerror(errno) + " (folder missing or not writable?)");
+  }
+  std::size_t done = 0;
+  int error = 0;
+  while (done < image.size()) {
+    const ssize_t n = ::write(fd, image.data() + done, image.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) fail("cannot write " + destination.string() + ": " + std::strerror(error) + " (disk full?)");
 }
 
 Handle open_file_read_only(const std::filesystem::path& path) {

@@ -33,7 +33,7 @@ void check_finite(const std::vector<double>& values, const std::string& file, co
 
 void write_snapshot(const std::filesystem::path& file, const SnapshotContent& content, const SnapshotMetadata& metadata) {
   AtomicFile out(file);
-  h5::Handle f = h5::create_file(out.temporary_path());
+  h5::Handle f = h5::create_file_in_memory(out.temporary_path());
   {
     h5::write_attribute(f.id(), "format", std::string(kSnapshotFormat));
     h5::write_attribute(f.id(), "format_version", static_cast<std::int64_t>(kSnapshotFormatVersion));
@@ -47,7 +47,7 @@ void write_snapshot(const std::filesystem::path& file, const SnapshotContent& co
       write_gas_fields(g.id(), *content.gas);
     }
     if (!content.particles) {
-      h5::close_file(f, out.temporary_path());
+      h5::close_file(f, out.temporary_path(), out.destination());
       out.commit();
       return;
     }
@@ -96,7 +96,7 @@ void write_snapshot(const std::filesystem::path& file, const SnapshotContent& co
       h5::write_doubles(g.id(), "hydrodynamic_force", flatten(*content.hydrodynamic_force).data(), {n, 3});
     }
   }  // every group closed, so the file itself closes (and flushes) here
-  h5::close_file(f, out.temporary_path());
+  h5::close_file(f, out.temporary_path(), out.destination());
   out.commit();
 }
 

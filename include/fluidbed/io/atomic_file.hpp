@@ -22,6 +22,10 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Removes the temporaries (".NAME.PID.tmp") that killed writers left in a folder: those of
+// processes that no longer run. Returns how many it removed.
+std::size_t remove_stale_temporaries(const std::filesystem::path& folder);
+
 // Whole text files (config copies, CSV tables), written atomically.
 void write_text_file_atomically(const std::filesystem::path& destination, const std::string& text);
 

@@ -42,9 +42,12 @@ class Handle {
 void silence_library_errors();
 
 Handle create_file(const std::filesystem::path& path);
-// Closes a file being written and reports a failed flush: with a full disk the error often shows
-// only here, not at the writes, and a file that did not close cleanly must not be renamed into place.
-void close_file(Handle& file, const std::filesystem::path& path);
+// A file built in memory and written to `path` in one piece by close_file. Every disk error
+// (full disk, quota, I/O) then surfaces in our own write, with the file named; HDF5 itself
+// cannot be left holding a half-closed file, which its library shutdown does not survive.
+Handle create_file_in_memory(const std::filesystem::path& path);
+// destination: the name the messages give (the file the temporary `path` will become).
+void close_file(Handle& file, const std::filesystem::path& path, const std::filesystem::path& destination);
 Handle open_file_read_only(const std::filesystem::path& path);
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name, const std::string& file_for_errors);
