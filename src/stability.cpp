@@ -76,7 +76,8 @@ std::string particle_cause(const ParticleState& p, const Config& config) {
        << fastest << " moves at " << v << " m/s, and a head-on impact at that speed overlaps by v sqrt(m_eff/k_n) = "
        << impact_overlap << " m (" << 100.0 * impact_overlap / width << " % of the width); k_n >= m_eff (v / "
        << kBlowUpOverlapFraction << " width)^2 = " << k_needed << " N/m keeps it below "
-       << 100.0 * kBlowUpOverlapFraction << " % (with dem.dt scaled down as sqrt(k_n))";
+       << 100.0 * kBlowUpOverlapFraction << " % (t_c shrinks as 1/sqrt(k_n): keep dem.dt <= t_c / "
+       << kMinStepsPerCollision << ")";
     return os.str();
   }
   os << "the DEM step satisfies the collision-time criterion (" << collision_criterion(config) << ")";
