@@ -237,9 +237,8 @@ double gas_kinetic_energy(const GasSolver& gas, CellVectorField& scratch) {
   return 0.5 * gas.config().density_kg_m3 * gas.grid().cell_volume_m3() * sum;
 }
 
-// A checkpoint to resume from: readable, of this config, and not past its end.
-Checkpoint open_checkpoint(const Config& config, const std::filesystem::path& file, std::int64_t steps,
-                           std::ostream* log) {
+// A checkpoint to resume from: readable and of this config.
+Checkpoint open_checkpoint(const Config& config, const std::filesystem::path& file, std::ostream* log) {
   Checkpoint c;
   try {
     c = read_checkpoint(file);
@@ -247,12 +246,6 @@ Checkpoint open_checkpoint(const Config& config, const std::filesystem::path& fi
     throw RunError(std::string("cannot resume: ") + e.what());
   }
   check_resume_config(config.source, c.config_json, file.string());
-  if (c.step > steps) {
-    std::ostringstream os;
-    os << "cannot resume: " << file.string() << " is at t = " << c.time_s << " s, past time.end = "
-       << config.end_time_s << " s (give a later --end)";
-    throw RunError(os.str());
-  }
   if (log) {
     *log << "resuming from " << file.string() << " at t = " << c.time_s << " s (step " << c.step << ")\n";
     if (c.threads != omp_get_max_threads()) {
@@ -261,6 +254,14 @@ Checkpoint open_checkpoint(const Config& config, const std::filesystem::path& fi
     }
   }
   return c;
+}
+
+void check_resume_end(const Checkpoint& c, const std::string& file, std::int64_t steps, double end_time_s) {
+  if (c.step <= steps) return;
+  std::ostringstream os;
+  os << "cannot resume: " << file << " is at t = " << c.time_s << " s, past time.end = " << end_time_s
+     << " s (give a later --end)";
+  throw RunError(os.str());
 }
 
 }  // namespace
@@ -289,22 +290,13 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
     if (const auto warning = dem_time_step_warning(config)) *log << "warning: " << *warning << "\n";
   }
 
-  // The outer step is the CFD step when there is gas (with its DEM substeps), else the DEM step.
-  const bool with_particles = config.has_particles;
-  const bool with_gas = config.gas.enabled;
-  const int substeps = config.coupling.dem_steps_per_cfd_step;
-  const double dt = with_gas ? config.gas.dt_s : config.dem.dt_s;
-  const auto steps = static_cast<std::int64_t>(std::llround(config.end_time_s / dt));
-  auto every = [&](double interval) {
-    return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / dt)) : std::int64_t{0};
-  };
-  const std::int64_t snapshot_every = every(config.output.snapshot_interval_s);
-  const std::int64_t series_every = every(config.output.timeseries_interval_s);
-  const std::int64_t checkpoint_every = every(config.output.checkpoint_interval_s);
+  // A resumed run takes its state from the checkpoint instead of preparing one.
   std::optional<Checkpoint> resumed;
-  if (options.resume_from) resumed = open_checkpoint(config, *options.resume_from, steps, log);
+  if (options.resume_from) resumed = open_checkpoint(config, *options.resume_from, log);
 
   // State: particles (unless gas-only), the gas (if enabled), and what couples them.
+  const bool with_particles = config.has_particles;
+  const bool with_gas = config.gas.enabled;
   DemSolver dem(DemSettings::from_config(config));
   ParticleState particles;
   if (with_particles && !resumed) {
@@ -333,9 +325,21 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
                            gas ? &*gas : nullptr};
   };
 
+  // The outer step is the CFD step when there is gas (with its DEM substeps), else the DEM step.
+  const int substeps = config.coupling.dem_steps_per_cfd_step;
+  const double dt = with_gas ? config.gas.dt_s : config.dem.dt_s;
+  const auto steps = static_cast<std::int64_t>(std::llround(config.end_time_s / dt));
+  auto every = [&](double interval) {
+    return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / dt)) : std::int64_t{0};
+  };
+  const std::int64_t snapshot_every = every(config.output.snapshot_interval_s);
+  const std::int64_t series_every = every(config.output.timeseries_interval_s);
+  const std::int64_t checkpoint_every = every(config.output.checkpoint_interval_s);
+
   TimeSeries series(with_gas);
   std::int64_t snapshot_index = 0, first_step = 0;
   if (resumed) {
+    check_resume_end(*resumed, options.resume_from->string(), steps, config.end_time_s);
     first_step = resumed->step;
     snapshot_index = resumed->snapshot_index;
     summary.pressure_iterations = resumed->pressure_iterations;

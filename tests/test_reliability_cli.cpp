@@ -228,6 +228,25 @@ TEST_F(ReliabilityCli, KilledRunsLeaveReadableFilesAndResumeBitExactly) {
   EXPECT_EQ(read_file(straight / "timeseries.csv"), read_file(killed / "timeseries.csv"));
 }
 
+// Before t = 0 there is no run state to save: the run stops at once, with the signal's code.
+TEST_F(ReliabilityCli, SignalWhileSettlingStopsWithoutACheckpoint) {
+  const fs::path config = write("c.json", R"({
+    "domain": {"size": [0.05, 0.05, 0.3]},
+    "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
+                  "initial": {"type": "generate", "count": 300, "settle": {"max_time": 50}}},
+    "time": {"end": 1}})");
+  Child c(binary() + "run " + config.string() + " --threads 1 --output " + (dir_ / "out").string(), dir_ / "o.txt",
+          dir_ / "e.txt");
+  ASSERT_TRUE(wait_for_file(dir_ / "out" / "config.json", 20s));
+  std::this_thread::sleep_for(200ms);
+  c.signal(SIGTERM);
+  EXPECT_EQ(c.wait(), 143);
+  const std::string err = read_file(dir_ / "e.txt");
+  EXPECT_NE(err.find("interrupted by SIGTERM while settling"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / kCheckpointFileName));
+  EXPECT_EQ(temporaries_in(dir_ / "out"), 0u);
+}
+
 TEST_F(ReliabilityCli, ResumeNeedsACheckpoint) {
   const fs::path config = write("c.json", kCoupled);
   fs::create_directories(dir_ / "empty");
