@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -266,25 +267,34 @@ TEST_F(ReliabilityCli, UnwritableOutputFolderIsAClearError) {
 }
 
 // A full disk, simulated by a file size limit (writes then fail with EFBIG, as with ENOSPC):
-// a clear error and no half-written file under any name.
+// a clear error and no half-written file under any name. The limits are set from the sizes of
+// the files an unlimited run writes, so that the first, a middle and the largest file fail.
 TEST_F(ReliabilityCli, FullDiskIsAClearErrorAndLeavesNoPartialFile) {
   std::string config_text = kCoupled;
   config_text.replace(config_text.find("\"end\": 5"), 8, "\"end\": 0.01");
   const fs::path config = write("c.json", config_text);
   const fs::path out = dir_ / "out";
-  for (const int limit_kib : {8, 40, 120}) {
+  ASSERT_EQ(run("run " + config.string() + " --threads 1 --output " + out.string()).exit_code, 0);
+  std::uintmax_t largest = 0, smallest_h5 = ~std::uintmax_t{0};
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    if (!entry.is_regular_file()) continue;
+    largest = std::max(largest, entry.file_size());
+    if (entry.path().extension() == ".h5") smallest_h5 = std::min(smallest_h5, entry.file_size());
+  }
+  // ulimit -f counts blocks of 512 or 1024 bytes, depending on the shell: both stay below the size.
+  for (const std::uintmax_t blocks : {std::uintmax_t{2}, smallest_h5 / 1024, (largest - 1) / 1024}) {
     fs::remove_all(out);
-    Child c("/bin/sh -c \"trap '' XFSZ; ulimit -f " + std::to_string(limit_kib) + "; exec " + binary() + "run " +
+    Child c("/bin/sh -c \"trap '' XFSZ; ulimit -f " + std::to_string(blocks) + "; exec " + binary() + "run " +
                 config.string() + " --threads 1 --output " + out.string() + "\"",
             dir_ / "o.txt", dir_ / "e.txt");
     const int code = c.wait();
     const std::string err = read_file(dir_ / "e.txt");
-    EXPECT_EQ(code, 1) << limit_kib << " KiB: " << err;
+    EXPECT_EQ(code, 1) << blocks << " blocks: " << err;
     EXPECT_EQ(err.find("fluidbed: error: "), 0u) << err;
-    EXPECT_TRUE(err.find("disk full") != std::string::npos || err.find("write") != std::string::npos) << err;
+    EXPECT_NE(err.find("cannot write"), std::string::npos) << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
     expect_only_readable_files(out);
-    EXPECT_EQ(temporaries_in(out), 0u) << limit_kib;
+    EXPECT_EQ(temporaries_in(out), 0u) << blocks;
   }
 }
 
