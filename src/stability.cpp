@@ -197,8 +197,10 @@ std::optional<std::string> check_particles(const ParticleState& p, const Contact
   const std::size_t n = p.size();
   const Vec3& box = config.box_m;
   // One pass: a NaN or Inf anywhere in the state makes the sum non-finite, and a centre outside
-  // the box shows as a negative margin.
+  // the box shows as a negative margin. Parallel like the DEM step, so that it stays a small
+  // fraction of it at any thread count; only finiteness is used, so the summation order is free.
   double sum = 0.0, margin = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) if (n > kParallelMinParticles) reduction(+ : sum) reduction(min : margin)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& x = p.position[i];
     sum += x.sum() + p.velocity[i].squaredNorm() + p.angular_momentum[i].sum() + p.force[i].sum() +
