@@ -334,6 +334,21 @@ TEST_F(ReliabilityCli, GasCflBlowUpNamesTheCell) {
   EXPECT_TRUE(h5::has_link(f.id(), "gas"));
 }
 
+TEST_F(ReliabilityCli, PressureSolverFailureIsABlowUpWithTheCause) {
+  const fs::path config = write("c.json", R"({
+    "domain": {"size": [0.1, 0.1, 0.4]},
+    "gas": {"enabled": true, "cells": [2, 2, 8], "inlet_velocity": 1,
+            "pressure_solver": {"max_iterations": 1, "tolerance": 1e-14}},
+    "time": {"end": 0.01}})");
+  const Result r = run("run " + config.string() + " --output " + (dir_ / "out").string());
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("numerical blow-up at t = 0.0001 s: gas: pressure solver did not converge"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("at cell ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("raise gas.pressure_solver.max_iterations"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "blowup.h5"));
+}
+
 // ---- Corrupt or foreign initial states: the message names the file and the problem ----
 
 const char* kFromFile = R"({"domain": {"size": [0.05, 0.05, 0.05]},
