@@ -2,6 +2,8 @@
 // bit (same thread count), for a small coupled case and a DEM-only one.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 

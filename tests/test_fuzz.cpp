@@ -4,6 +4,8 @@
 // anything else. Run under -fsanitize=address,undefined to catch undefined behaviour as well.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
