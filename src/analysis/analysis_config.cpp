@@ -12,6 +12,15 @@ AnalysisConfig parse_analysis_config(const ConfigReader& a, const Vec3& box_m) {
     out.to_s = a.positive("to");
     if (*out.to_s <= out.from_s) a.fail("to", "must be greater than analysis.from (" + std::to_string(out.from_s) + " s)");
   }
+  if (!a.has("heights")) {
+    // The paper's heights are defaults for the paper's column: in a lower box only those inside
+    // it are taken (the mid-height if none), so a small test case needs no analysis block.
+    std::vector<double> inside;
+    for (double z : out.heights_m) {
+      if (z < box_m.z()) inside.push_back(z);
+    }
+    out.heights_m = inside.empty() ? std::vector<double>{0.5 * box_m.z()} : inside;
+  }
   out.heights_m = a.number_list("heights", out.heights_m);
   for (double z : out.heights_m) {
     if (!(z > 0.0 && z < box_m.z())) {

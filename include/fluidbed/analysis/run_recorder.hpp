@@ -27,6 +27,9 @@ class RunRecorder {
   void after_step(std::int64_t step, double time_s, const ParticleState* particles, const GasSolver* gas);
   void snapshot_written(const std::filesystem::path& file);
   void finish(const std::filesystem::path& final_file);
+  // With every checkpoint: profiles.h5 then holds the partial block up to the checkpoint, which a
+  // resumed run continues, so its profiles equal the uninterrupted run's.
+  void checkpoint_written() { write_files(); }
 
   // For a run restarted at (step, time_s) in the same folder: takes back the XDMF frames up to that
   // step and the profile blocks of profiles.h5 whose samples all precede it (a block that runs past
