@@ -122,12 +122,18 @@ TEST_F(SweepTest, RunsEachInItsFolderAndResumes) {
   const json a = json::parse(std::ifstream(dir_ / "out/a/config.json"));
   EXPECT_EQ(a["particles"]["initial"]["seed"], 1);
   const auto a_time = fs::last_write_time(dir_ / "out/a/final.h5");
-  // An interrupted run has no final.h5: it is redone, the finished one kept.
+  // An interrupted run has no final.h5: it continues from its checkpoint, the finished one is kept.
   fs::remove(dir_ / "out/b/final.h5");
   ASSERT_EQ(sweep(file, "--no-analysis", &output), 0) << output;
   EXPECT_NE(output.find("a: finished earlier, kept"), std::string::npos) << output;
-  EXPECT_NE(output.find("b: unfinished, run again"), std::string::npos) << output;
+  EXPECT_NE(output.find("b: unfinished, resumed from its checkpoint"), std::string::npos) << output;
   EXPECT_EQ(fs::last_write_time(dir_ / "out/a/final.h5"), a_time);
+  EXPECT_TRUE(fs::exists(dir_ / "out/b/final.h5"));
+  // Without a checkpoint (killed before its first one) it starts again.
+  fs::remove(dir_ / "out/b/final.h5");
+  fs::remove(dir_ / "out/b/checkpoint.h5");
+  ASSERT_EQ(sweep(file, "--no-analysis", &output), 0) << output;
+  EXPECT_NE(output.find("b: unfinished, run again"), std::string::npos) << output;
   EXPECT_TRUE(fs::exists(dir_ / "out/b/final.h5"));
   // A changed sweep (here the end time) redoes the runs it changes.
   ASSERT_EQ(sweep(file, "--no-analysis --end 0.001", &output), 0) << output;
@@ -147,6 +153,8 @@ TEST_F(SweepTest, InterruptedSweepStopsAndLeavesTheRunUnfinished) {
   const SweepSpec spec = load_sweep(file);
   EXPECT_EQ(sweep_run_state(dir_ / "out/a", merged_run_config(spec, spec.runs[0])), SweepRunState::unfinished);
   EXPECT_EQ(sweep_run_state(dir_ / "out/b", merged_run_config(spec, spec.runs[1])), SweepRunState::not_started);
+  // The stopped run wrote its checkpoint (SIGTERM from the sweep), which the next sweep resumes.
+  EXPECT_TRUE(fs::exists(dir_ / "out/a/checkpoint.h5"));
 }
 
 TEST_F(SweepTest, CombinedAnalysisHasALinePerRun) {

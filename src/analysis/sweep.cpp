@@ -148,7 +148,8 @@ void clear_run_folder(const fs::path& folder) {
   std::error_code ignored;
   for (const char* name : {"snapshots", "analysis"}) fs::remove_all(folder / name, ignored);
   for (const char* name : {"config.json", "initial.h5", "final.h5", "timeseries.csv", "profiles.h5", "run.xdmf",
-                           "particles.dump", "run.log", "sweep_input.json"}) {
+                           "particles.dump", "run.log", "sweep_input.json", "checkpoint.h5", "summary.json",
+                           "blowup.h5"}) {
     fs::remove(folder / name, ignored);
   }
 }
@@ -175,6 +176,7 @@ int run_sweep(SweepSpec spec, const SweepOptions& o) {
   }
 
   std::vector<std::size_t> pending;
+  std::vector<bool> resume(spec.runs.size(), false);
   for (std::size_t i = 0; i < spec.runs.size(); ++i) {
     const fs::path folder = run_folder(spec, spec.runs[i]);
     const SweepRunState state = sweep_run_state(folder, configs[i]);
@@ -182,7 +184,12 @@ int run_sweep(SweepSpec spec, const SweepOptions& o) {
       if (log) *log << "sweep: " << spec.runs[i].name << ": finished earlier, kept (" << folder.string() << ")\n";
       continue;
     }
-    if (log && state == SweepRunState::unfinished) *log << "sweep: " << spec.runs[i].name << ": unfinished, run again\n";
+    // An interrupted run of the same config continues from its last checkpoint (bit for bit, as if
+    // it had not stopped); without one it starts again.
+    resume[i] = state == SweepRunState::unfinished && fs::exists(folder / "checkpoint.h5");
+    if (log && state == SweepRunState::unfinished) {
+      *log << "sweep: " << spec.runs[i].name << (resume[i] ? ": unfinished, resumed from its checkpoint\n" : ": unfinished, run again\n");
+    }
     if (log && state == SweepRunState::config_changed) {
       *log << "sweep: " << spec.runs[i].name << ": its config changed since it ran, run again\n";
     }
@@ -211,11 +218,12 @@ int run_sweep(SweepSpec spec, const SweepOptions& o) {
       const std::size_t i = pending[next++];
       const SweepRun& run = spec.runs[i];
       const fs::path folder = run_folder(spec, run);
-      clear_run_folder(folder);
+      if (!resume[i]) clear_run_folder(folder);
       fs::create_directories(folder);
       write_text_file_atomically(folder / "sweep_input.json", configs[i].dump(2) + "\n");
-      const std::vector<std::string> argv{exe.string(), "run", (folder / "sweep_input.json").string(), "--output",
-                                          folder.string(), "--threads", std::to_string(threads_per_run)};
+      const std::vector<std::string> argv{exe.string(), "run", (folder / "sweep_input.json").string(),
+                                          resume[i] ? "--resume" : "--output", folder.string(), "--threads",
+                                          std::to_string(threads_per_run)};
       const pid_t pid = spawn_process(argv, folder / "run.log");
       running[pid] = {i, Clock::now()};
       if (log) {
