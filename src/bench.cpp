@@ -1,15 +1,8 @@
 #include "fluidbed/bench.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <ctime>
-#include <fcntl.h>
 #include <fstream>
 #include <iomanip>
 #include <ostream>
@@ -20,8 +13,7 @@
 
 #include "fluidbed/io/atomic_file.hpp"
 #include "fluidbed/io/snapshot.hpp"
-
-extern char** environ;
+#include "fluidbed/io/subprocess.hpp"
 
 namespace fluidbed {
 
@@ -39,39 +31,17 @@ json read_json(const std::filesystem::path& file) {
   }
 }
 
-// `fluidbed run CONFIG --threads N --output DIR` in a child process, its output in DIR/run.log.
+// `fluidbed run CONFIG --threads N --output DIR` in a child process, its output in DIR/run.log
+// (--threads overrides any OMP_NUM_THREADS of the caller).
 json run_case(const std::filesystem::path& config_file, const std::filesystem::path& dir, int threads) {
   std::filesystem::create_directories(dir);
   const std::filesystem::path log = dir / "run.log";
-  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-  const std::string threads_text = std::to_string(threads);
-  std::vector<std::string> args{self, "run", config_file.string(), "--threads", threads_text, "--output", dir.string()};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  // The child's thread count is --threads; OMP_NUM_THREADS of the caller must not override it.
-  std::vector<std::string> env_text;
-  for (char** e = environ; *e; ++e) {
-    if (std::strncmp(*e, "OMP_NUM_THREADS=", 16) != 0) env_text.emplace_back(*e);
-  }
-  env_text.push_back("OMP_NUM_THREADS=" + threads_text);
-  std::vector<char*> envp;
-  for (auto& e : env_text) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) throw BenchError("cannot start " + self + ": " + std::strerror(spawned));
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw BenchError(std::string("waiting for a benchmark run: ") + std::strerror(errno));
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw BenchError("benchmark run " + dir.string() + " failed (see " + log.string() + ")");
+  const int status = run_process({current_executable().string(), "run", config_file.string(), "--threads",
+                                  std::to_string(threads), "--output", dir.string()},
+                                 log);
+  if (status != 0) {
+    throw BenchError("benchmark run " + dir.string() + " failed with status " + std::to_string(status) + " (see " +
+                     log.string() + ")");
   }
   return read_json(dir / "summary.json");
 }
@@ -254,9 +224,11 @@ void run_benchmarks(const BenchOptions& options, std::ostream& out) {
     report("peers: " + options.peers_script.string());
     const auto peer_dir = root / "peers";
     std::filesystem::create_directories(peer_dir);
-    const std::string command = "bash '" + options.peers_script.string() + "' '" + peer_dir.string() + "' > '" +
-                                (peer_dir / "peers.log").string() + "' 2>&1";
-    if (std::system(command.c_str()) != 0) throw BenchError("peer benchmarks failed (see " + (peer_dir / "peers.log").string() + ")");
+    const int status = run_process({"bash", options.peers_script.string(), peer_dir.string()}, peer_dir / "peers.log");
+    if (status != 0) {
+      throw BenchError("peer benchmarks failed with status " + std::to_string(status) + " (see " +
+                       (peer_dir / "peers.log").string() + ")");
+    }
     const json p = read_json(peer_dir / "peers.json");
     peers = p.is_array() ? p : p.value("peers", json::array());
     md << "\n| peer | case | ms per step (1 core) | fluidbed ms per step (1 thread) | fluidbed / peer |\n|---|---|---|---|---|\n";

@@ -375,6 +375,7 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   }
   const auto start = Clock::now();
   const double dem_busy_at_start = dem.busy_seconds();  // settling is not part of the run
+  const double coupling_busy_at_start = coupling ? coupling->busy_seconds() : 0.0;  // nor the first eps_f
   const std::int64_t dem_steps_at_start = dem.steps_taken();
   // One outer step: MODEL.md section 4, a line per stage.
   auto advance = [&](std::int64_t step) {
@@ -480,7 +481,7 @@ RunSummary run_simulation(const Config& config, const RunOptions& options) {
   summary.dem_wall_time_s = dem.busy_seconds() - dem_busy_at_start;
   summary.dem_steps = dem.steps_taken() - dem_steps_at_start;
   summary.gas_wall_time_s = gas ? gas->busy_seconds() : 0.0;
-  summary.coupling_wall_time_s = coupling ? coupling->busy_seconds() : 0.0;
+  summary.coupling_wall_time_s = coupling ? coupling->busy_seconds() - coupling_busy_at_start : 0.0;
   summary.threads = omp_get_max_threads();
   summary.particles = particles.size();
   if (progress) progress->finish(summary.simulated_time_s, steps);

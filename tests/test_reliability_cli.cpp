@@ -2,6 +2,8 @@
 // signals, kills at random moments, unwritable or full disks, bad inputs, numerical blow-up.
 #include <gtest/gtest.h>
 
+#include "scratch_dir.hpp"
+
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -80,20 +82,9 @@ bool wait_for_file(const fs::path& p, std::chrono::milliseconds timeout) {
   return false;
 }
 
-class ReliabilityCli : public ::testing::Test {
+class ReliabilityCli : public fluidbed::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fluidbed_rel_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
+  ReliabilityCli() : ScratchDirTest("fluidbed_rel_") {}
   std::string binary() const { return std::string(FLUIDBED_BINARY) + " "; }
 
   struct Result {
@@ -116,8 +107,6 @@ class ReliabilityCli : public ::testing::Test {
     EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
-
-  fs::path dir_;
 };
 
 // Every .h5 in a run folder is complete: snapshots read back, and so does the checkpoint.

@@ -1,6 +1,8 @@
 // Sweeps: override merging, one folder per run, finished runs kept, interrupted runs redone.
 #include <gtest/gtest.h>
 
+#include "scratch_dir.hpp"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -23,19 +25,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class SweepTest : public ::testing::Test {
+class SweepTest : public fluidbed::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fluidbed_sweep_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
+  SweepTest() : ScratchDirTest("fluidbed_sweep_") {}
   // A DEM-only base (20 rods falling for end seconds): cheap enough for several runs per test.
   fs::path dem_base(double end = 0.002) {
     return write("base.json", R"({
@@ -60,7 +52,6 @@ class SweepTest : public ::testing::Test {
     const int status = pclose(pipe);
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
-  fs::path dir_;
 };
 
 TEST(SweepMerge, DottedKeysExpandIntoObjects) {
