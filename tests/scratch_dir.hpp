@@ -10,6 +10,15 @@
 
 namespace fluidbed::testing {
 
+// A fresh, empty folder for a test that builds its own fixture (kept afterwards for inspection).
+inline std::filesystem::path fresh_scratch_dir(const std::string& prefix, const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("fluidbed_" + prefix + "_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 class ScratchDirTest : public ::testing::Test {
  protected:
   explicit ScratchDirTest(std::string prefix) : prefix_(std::move(prefix)) {}

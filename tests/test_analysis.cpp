@@ -25,18 +25,14 @@
 #include "fluidbed/analysis/xdmf.hpp"
 #include "fluidbed/config.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
+#include "scratch_dir.hpp"
 
 namespace fluidbed {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("fluidbed_analysis_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return testing::fresh_scratch_dir("analysis", name); }
 
 // 4 x 10 x 10 cells of 1 cm; the paper's row 0.05 <= y <= 0.06 m is cell row j = 5.
 MacGrid small_grid() { return MacGrid(4, 10, 10, Vec3(0.04, 0.1, 0.1)); }

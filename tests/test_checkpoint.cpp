@@ -12,18 +12,14 @@
 #include "fluidbed/io/checkpoint.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
 #include "fluidbed/simulation.hpp"
+#include "scratch_dir.hpp"
 
 namespace fluidbed {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("fluidbed_ckpt_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return testing::fresh_scratch_dir("ckpt", name); }
 
 // 150 rods falling through a 3 x 3 x 10 grid against a ramped inlet flow with lift: every stage
 // of the coupled loop, contacts and wall contacts, a few neighbour-list rebuilds.

@@ -15,18 +15,14 @@
 
 #include "fluidbed/config.hpp"
 #include "fluidbed/io/particle_csv.hpp"
+#include "scratch_dir.hpp"
 
 namespace fluidbed {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("fluidbed_fuzz_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return testing::fresh_scratch_dir("fuzz", name); }
 
 const char* kConfigs[] = {
     R"({"domain": {"size": [0.1, 0.1, 0.5]}, "gravity": [0, 0, -9.81],

@@ -7,18 +7,14 @@
 #include "fluidbed/dem/insertion.hpp"
 #include "fluidbed/io/particle_csv.hpp"
 #include "fluidbed/io/snapshot.hpp"
+#include "scratch_dir.hpp"
 
 namespace fluidbed {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("fluidbed_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch_dir(const std::string& name) { return testing::fresh_scratch_dir("test", name); }
 
 ParticleState some_particles(const Spherocylinder& shape) {
   GenerateConfig g;
