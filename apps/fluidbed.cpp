@@ -12,18 +12,18 @@
 #include <filesystem>
 #include <optional>
 
-#include "fluidbed/bench.hpp"
-#include "fluidbed/analysis/ovito_dump.hpp"
-#include "fluidbed/analysis/quicklook.hpp"
-#include "fluidbed/analysis/run_analysis.hpp"
-#include "fluidbed/analysis/sweep.hpp"
-#include "fluidbed/analysis/xdmf.hpp"
+#include "fluidbed/tools/bench.hpp"
+#include "fluidbed/post/ovito_dump.hpp"
+#include "fluidbed/post/quicklook.hpp"
+#include "fluidbed/post/run_analysis.hpp"
+#include "fluidbed/tools/sweep.hpp"
+#include "fluidbed/record/xdmf.hpp"
 #include "fluidbed/closures/particle_fluid_force.hpp"
-#include "fluidbed/config.hpp"
-#include "fluidbed/interrupt.hpp"
+#include "fluidbed/run/config.hpp"
+#include "fluidbed/core/interrupt.hpp"
 #include "fluidbed/io/checkpoint.hpp"
 #include "fluidbed/io/progress.hpp"
-#include "fluidbed/simulation.hpp"
+#include "fluidbed/run/simulation.hpp"
 #include "fluidbed/version.hpp"
 
 namespace {

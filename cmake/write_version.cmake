@@ -12,4 +12,4 @@ execute_process(COMMAND git status --porcelain --untracked-files=no
 if(FLUIDBED_GIT_DIRTY)
   set(FLUIDBED_GIT_COMMIT "${FLUIDBED_GIT_COMMIT}-modified")
 endif()
-configure_file(${SOURCE_DIR}/include/fluidbed/version.hpp.in ${OUTPUT_FILE} @ONLY)
+configure_file(${SOURCE_DIR}/cmake/version.hpp.in ${OUTPUT_FILE} @ONLY)

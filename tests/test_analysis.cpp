@@ -15,15 +15,15 @@
 #include <sstream>
 
 #include "dem_test_support.hpp"
-#include "fluidbed/analysis/bed_diagnostics.hpp"
-#include "fluidbed/analysis/ovito_dump.hpp"
-#include "fluidbed/analysis/plotting.hpp"
-#include "fluidbed/analysis/profiles.hpp"
-#include "fluidbed/analysis/run_analysis.hpp"
-#include "fluidbed/analysis/run_recorder.hpp"
-#include "fluidbed/analysis/spectrum.hpp"
-#include "fluidbed/analysis/xdmf.hpp"
-#include "fluidbed/config.hpp"
+#include "fluidbed/post/bed_diagnostics.hpp"
+#include "fluidbed/post/ovito_dump.hpp"
+#include "fluidbed/post/plotting.hpp"
+#include "fluidbed/record/profiles.hpp"
+#include "fluidbed/post/run_analysis.hpp"
+#include "fluidbed/record/run_recorder.hpp"
+#include "fluidbed/post/spectrum.hpp"
+#include "fluidbed/record/xdmf.hpp"
+#include "fluidbed/run/config.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
 #include "scratch_dir.hpp"
 
@@ -329,7 +329,8 @@ TEST_F(ShortCoupledRun, RecorderResumesAtASnapshot) {
   fs::remove_all(copy);
   fs::copy(out(), copy, fs::copy_options::recursive);
   const Config config = load_run_config(copy);
-  RunRecorder recorder(config, copy, config.gas.dt_s, copy / "initial.h5");
+  const MacGrid grid(config.gas.cells[0], config.gas.cells[1], config.gas.cells[2], config.box_m);
+  RunRecorder recorder(config.analysis, grid, copy, config.gas.dt_s, copy / "initial.h5");
   EXPECT_EQ(recorder.resume_from(200, 0.02), "dropped 3 profile block(s) of " + (copy / "profiles.h5").string() +
                                                  " after the restart time");
   ASSERT_NE(recorder.profiles(), nullptr);

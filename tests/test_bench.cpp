@@ -1,10 +1,10 @@
 // The tiled beds of the scaling benchmark: same structure, no contact across copies.
 #include <gtest/gtest.h>
 
-#include "fluidbed/bench.hpp"
+#include "fluidbed/tools/bench.hpp"
 #include "fluidbed/dem/dem_solver.hpp"
 #include "fluidbed/dem/insertion.hpp"
-#include "fluidbed/shape.hpp"
+#include "fluidbed/core/shape.hpp"
 
 namespace fluidbed {
 namespace {
@@ -19,7 +19,7 @@ TEST(Bench, TiledBedKeepsEveryCopyInsideItsOwnBoxAndApartFromTheOthers) {
   s.shape = shape;
   s.skin_m = 0.5 * shape.width();
   s.gravity_m_s2 = Vec3(0, 0, -9.81);
-  GenerateConfig generate;
+  InsertionSettings generate;
   generate.count = 60;
   generate.region_max = s.box_m;
   // Settled rods resting against the walls are the worst case for touching copies.

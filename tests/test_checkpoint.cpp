@@ -7,11 +7,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "fluidbed/config.hpp"
-#include "fluidbed/analysis/run_recorder.hpp"
+#include "fluidbed/run/config.hpp"
+#include "fluidbed/record/run_recorder.hpp"
 #include "fluidbed/io/checkpoint.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
-#include "fluidbed/simulation.hpp"
+#include "fluidbed/run/simulation.hpp"
 #include "scratch_dir.hpp"
 
 namespace fluidbed {

@@ -4,7 +4,7 @@
 
 #include "fluidbed/closures/drag.hpp"
 #include "fluidbed/closures/lift.hpp"
-#include "fluidbed/shape.hpp"
+#include "fluidbed/core/shape.hpp"
 
 namespace fluidbed {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "fluidbed/config.hpp"
+#include "fluidbed/run/config.hpp"
 
 namespace fluidbed {
 namespace {

@@ -7,11 +7,11 @@
 
 #include "dem_test_support.hpp"
 #include "fluidbed/closures/particle_fluid_force.hpp"
-#include "fluidbed/config.hpp"
+#include "fluidbed/run/config.hpp"
 #include "fluidbed/coupling/fluid_particle_coupling.hpp"
 #include "fluidbed/dem/insertion.hpp"
 #include "fluidbed/io/snapshot.hpp"
-#include "fluidbed/simulation.hpp"
+#include "fluidbed/run/simulation.hpp"
 
 namespace fluidbed {
 namespace {
@@ -44,7 +44,7 @@ TEST(Coupling, SatellitePointsFillTheParticleEvenly) {
 // eps_f sums back to the particle volume exactly, walls included (mirrored points).
 TEST(Coupling, VoidFractionConservesParticleVolume) {
   const Spherocylinder s = testing::paper_particle();
-  GenerateConfig g;
+  InsertionSettings g;
   g.count = 3000;
   g.region_max = Vec3(0.1, 0.1, 0.3);
   ParticleState p = insert_random_particles(g, s);
@@ -77,7 +77,7 @@ Config coupled_config(const std::string& extra_particles_json, const std::string
 // semi-implicit drag, for a moving bed with lift.
 TEST(Coupling, MomentumExchangeIsExactEveryStep) {
   const Spherocylinder s = testing::paper_particle();
-  GenerateConfig g;
+  InsertionSettings g;
   g.count = 400;
   g.region_max = Vec3(0.1, 0.1, 0.15);
   g.seed = 5;

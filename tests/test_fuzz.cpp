@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "fluidbed/config.hpp"
+#include "fluidbed/run/config.hpp"
 #include "fluidbed/io/particle_csv.hpp"
 #include "scratch_dir.hpp"
 

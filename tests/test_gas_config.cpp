@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fluidbed/cfd/gas_config.hpp"
+#include "fluidbed/run/config.hpp"
 
 using namespace fluidbed;
 

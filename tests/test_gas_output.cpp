@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "fluidbed/cfd/gas_output.hpp"
+#include "fluidbed/io/gas_fields.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
 
 using namespace fluidbed;

@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 fs::path scratch_dir(const std::string& name) { return testing::fresh_scratch_dir("test", name); }
 
 ParticleState some_particles(const Spherocylinder& shape) {
-  GenerateConfig g;
+  InsertionSettings g;
   g.count = 50;
   g.region_max = Vec3(0.05, 0.05, 0.05);
   g.seed = 9;
@@ -128,7 +128,7 @@ TEST(ParticleCsv, BadInputNamesFileLineAndProblem) {
 
 TEST(Insertion, ParticlesDoNotOverlapAndStayInTheRegion) {
   const Spherocylinder shape = testing::paper_particle();
-  GenerateConfig g;
+  InsertionSettings g;
   g.count = 2000;
   g.region_min = Vec3(0.0, 0.0, 0.1);
   g.region_max = Vec3(0.1, 0.1, 0.3);
@@ -160,7 +160,7 @@ TEST(Insertion, ParticlesDoNotOverlapAndStayInTheRegion) {
 
 TEST(Insertion, SameSeedSameBed) {
   const Spherocylinder shape = testing::paper_particle();
-  GenerateConfig g;
+  InsertionSettings g;
   g.count = 100;
   g.region_max = Vec3(0.1, 0.1, 0.1);
   const ParticleState a = insert_random_particles(g, shape), b = insert_random_particles(g, shape);
@@ -169,7 +169,7 @@ TEST(Insertion, SameSeedSameBed) {
 
 TEST(Insertion, ImpossibleRequestIsAnError) {
   const Spherocylinder shape = testing::paper_particle();
-  GenerateConfig g;
+  InsertionSettings g;
   g.count = 5000;
   g.region_max = Vec3(0.05, 0.05, 0.05);
   g.max_attempts_per_particle = 100;

@@ -9,17 +9,17 @@
 #include <iostream>
 
 #include "fluidbed/closures/particle_fluid_force.hpp"
-#include "fluidbed/config.hpp"
+#include "fluidbed/run/config.hpp"
 #include "fluidbed/coupling/fluid_particle_coupling.hpp"
 #include "fluidbed/dem/insertion.hpp"
-#include "fluidbed/simulation.hpp"
+#include "fluidbed/run/simulation.hpp"
 
 namespace fluidbed {
 namespace {
 
 TEST(PackedBed, PressureDropMatchesTheDragClosure) {
   const Spherocylinder shape = Spherocylinder::from_length_width(0.012, 0.003, 1297.0);
-  GenerateConfig g;
+  InsertionSettings g;
   g.count = 3000;
   g.region_min = Vec3(0.0, 0.0, 0.04);
   g.region_max = Vec3(0.1, 0.1, 0.14);

@@ -6,9 +6,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "fluidbed/config.hpp"
+#include "fluidbed/run/config.hpp"
 #include "fluidbed/io/snapshot.hpp"
-#include "fluidbed/simulation.hpp"
+#include "fluidbed/run/simulation.hpp"
 
 namespace fluidbed {
 namespace {

@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "fluidbed/analysis/run_recorder.hpp"
+#include "fluidbed/record/run_recorder.hpp"
 #include "fluidbed/io/checkpoint.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
 #include "fluidbed/io/snapshot.hpp"

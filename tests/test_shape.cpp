@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "fluidbed/shape.hpp"
+#include "fluidbed/core/shape.hpp"
 
 namespace fluidbed {
 namespace {

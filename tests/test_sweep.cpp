@@ -14,9 +14,9 @@
 #include <fstream>
 #include <thread>
 
-#include "fluidbed/analysis/bed_diagnostics.hpp"
-#include "fluidbed/analysis/sweep.hpp"
-#include "fluidbed/config_reader.hpp"
+#include "fluidbed/post/bed_diagnostics.hpp"
+#include "fluidbed/tools/sweep.hpp"
+#include "fluidbed/run/config_reader.hpp"
 #include "fluidbed/io/subprocess.hpp"
 
 namespace fluidbed {

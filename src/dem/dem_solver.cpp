@@ -12,17 +12,6 @@
 
 namespace fluidbed {
 
-DemSettings DemSettings::from_config(const Config& config) {
-  DemSettings s;
-  s.box_m = config.box_m;
-  s.gravity_m_s2 = config.gravity_m_s2;
-  s.shape = config.shape;
-  s.contact = config.dem.contact;
-  s.dt_s = config.dem.dt_s;
-  s.skin_m = config.dem.neighbor.skin_m;
-  return s;
-}
-
 DemSolver::DemSolver(const DemSettings& settings)
     : settings_(settings), law_(make_contact_law(settings.contact, settings.shape.mass())) {}
 

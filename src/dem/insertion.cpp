@@ -34,7 +34,7 @@ Vec3 RandomStream::unit_vector() {
   }
 }
 
-ParticleState insert_random_particles(const GenerateConfig& config, const Spherocylinder& shape) {
+ParticleState insert_random_particles(const InsertionSettings& config, const Spherocylinder& shape) {
   const std::size_t count = static_cast<std::size_t>(config.count);
   const double half = 0.5 * shape.shaft_length_m;
   const double radius = shape.radius_m;

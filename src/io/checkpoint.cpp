@@ -5,7 +5,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "fluidbed/config_reader.hpp"
 #include "fluidbed/io/atomic_file.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
 #include "fluidbed/version.hpp"
@@ -73,57 +72,6 @@ CellVectorField read_cell_vector(hid_t g, const std::string& name, hsize_t cells
   f.y = read_finite(g, "gas", name + "_y", {cells}, file);
   f.z = read_finite(g, "gas", name + "_z", {cells}, file);
   return f;
-}
-
-// The config with the keys a resumed run may change removed.
-nlohmann::json resume_relevant(nlohmann::json j) {
-  if (!j.is_object()) return j;
-  j.erase("output");
-  auto time = j.find("time");
-  if (time != j.end() && time->is_object()) {
-    time->erase("end");
-    if (time->empty()) j.erase(time);
-  }
-  return j;
-}
-
-// Path of the first key where a and b differ ("" if they are equal).
-std::string first_difference(const nlohmann::json& a, const nlohmann::json& b, const std::string& path) {
-  if (a == b) return "";
-  if (a.is_object() && b.is_object()) {
-    // An absent object reads as an empty one, so the message names the leaf that differs.
-    static const nlohmann::json empty = nlohmann::json::object();
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      const std::string key = path.empty() ? it.key() : path + "." + it.key();
-      const nlohmann::json& other = b.contains(it.key()) ? b.at(it.key()) : (it->is_object() ? empty : nlohmann::json());
-      if (!b.contains(it.key()) && !it->is_object()) return key;
-      const std::string d = first_difference(*it, other, key);
-      if (!d.empty()) return d;
-    }
-    for (auto it = b.begin(); it != b.end(); ++it) {
-      if (a.contains(it.key())) continue;
-      const std::string key = path.empty() ? it.key() : path + "." + it.key();
-      if (!it->is_object()) return key;
-      const std::string d = first_difference(empty, *it, key);
-      if (!d.empty()) return d;
-    }
-    return "";
-  }
-  return path.empty() ? "(top level)" : path;
-}
-
-const nlohmann::json* find_path(const nlohmann::json& j, const std::string& path) {
-  const nlohmann::json* at = &j;
-  std::size_t start = 0;
-  while (start <= path.size()) {
-    const std::size_t dot = path.find('.', start);
-    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (!at->is_object() || !at->contains(key)) return nullptr;
-    at = &at->at(key);
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  return at;
 }
 
 }  // namespace
@@ -327,24 +275,6 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     s.source_n_m3 = read_cell_vector(g.id(), "source", cells, file);
   }
   return c;
-}
-
-void check_resume_config(const nlohmann::json& config, const std::string& checkpoint_config_json,
-                         const std::string& checkpoint_file) {
-  nlohmann::json saved;
-  try {
-    saved = nlohmann::json::parse(checkpoint_config_json);
-  } catch (const nlohmann::json::exception&) {
-    throw ConfigError("config: " + checkpoint_file + ": the stored config is not valid JSON (corrupt checkpoint?)");
-  }
-  const nlohmann::json now = resume_relevant(config), then = resume_relevant(saved);
-  const std::string key = first_difference(now, then, "");
-  if (key.empty()) return;
-  const nlohmann::json* a = find_path(now, key);
-  const nlohmann::json* b = find_path(then, key);
-  throw ConfigError("config: " + key + ": " + (a ? a->dump() : std::string("(absent)")) + " here, but " +
-                    (b ? b->dump() : std::string("(absent)")) + " in the checkpoint " + checkpoint_file +
-                    "; a resumed run must use the same config, except time.end and output");
 }
 
 void restore_checkpoint(const Checkpoint& c, const std::string& file, ParticleState* p, DemSolver* dem,

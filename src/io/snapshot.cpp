@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "fluidbed/cfd/gas_output.hpp"
+#include "fluidbed/io/gas_fields.hpp"
 #include "fluidbed/io/atomic_file.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
 #include "fluidbed/version.hpp"

@@ -4,8 +4,7 @@
 #include <array>
 #include <optional>
 
-#include "fluidbed/config_reader.hpp"
-#include "fluidbed/vec.hpp"
+#include "fluidbed/core/vec.hpp"
 
 namespace fluidbed {
 
@@ -60,6 +59,5 @@ struct GasConfig {
   PorousZoneConfig porous_zone;
 };
 
-GasConfig parse_gas_config(const ConfigReader& gas);
 
 }  // namespace fluidbed

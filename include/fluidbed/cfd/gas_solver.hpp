@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "fluidbed/busy_time.hpp"
+#include "fluidbed/core/busy_time.hpp"
 #include "fluidbed/cfd/gas_config.hpp"
 #include "fluidbed/cfd/mac_grid.hpp"
 #include "fluidbed/cfd/stencil.hpp"
-#include "fluidbed/vec.hpp"
+#include "fluidbed/core/vec.hpp"
 
 namespace fluidbed {
 

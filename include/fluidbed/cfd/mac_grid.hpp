@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <stdexcept>
 
-#include "fluidbed/vec.hpp"
+#include "fluidbed/core/vec.hpp"
 
 namespace fluidbed {
 

@@ -4,11 +4,22 @@
 #include <cmath>
 
 #include "fluidbed/closures/drag.hpp"
-#include "fluidbed/vec.hpp"
+#include "fluidbed/core/vec.hpp"
 
 namespace fluidbed::closures {
 
 enum class LiftModel { None, Hoerner, Zastawny, ZastawnyDiFelice };
+
+// The name of each model in configs and outputs.
+inline const char* lift_model_name(LiftModel model) {
+  switch (model) {
+    case LiftModel::None: return "none";
+    case LiftModel::Hoerner: return "hoerner";
+    case LiftModel::Zastawny: return "zastawny";
+    case LiftModel::ZastawnyDiFelice: return "zastawny_difelice";
+  }
+  return "?";
+}
 
 // Zastawny et al. fit b1..b10; the default is MODEL.md's Table 2 (spherocylinders, aspect ratio 4).
 using ZastawnyCoefficients = std::array<double, 10>;

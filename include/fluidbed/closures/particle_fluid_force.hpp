@@ -4,8 +4,8 @@
 // chosen model. A pure function; the coupling evaluates it per particle.
 #include "fluidbed/closures/drag.hpp"
 #include "fluidbed/closures/lift.hpp"
-#include "fluidbed/shape.hpp"
-#include "fluidbed/vec.hpp"
+#include "fluidbed/core/shape.hpp"
+#include "fluidbed/core/vec.hpp"
 
 namespace fluidbed::closures {
 

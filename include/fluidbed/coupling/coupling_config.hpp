@@ -1,7 +1,6 @@
 #pragma once
 // Settings of the fluid-particle coupling (the "coupling" object of a config; docs/config.md).
 #include "fluidbed/closures/particle_fluid_force.hpp"
-#include "fluidbed/config_reader.hpp"
 
 namespace fluidbed {
 
@@ -13,8 +12,5 @@ struct CouplingConfig {
   int dem_steps_per_cfd_step = 10;
 };
 
-CouplingConfig parse_coupling_config(const ConfigReader& coupling);
-
-const char* lift_model_name(closures::LiftModel model);
 
 }  // namespace fluidbed

@@ -10,7 +10,7 @@
 // docs/coupling.md). grad p is interpolated trilinearly to the centre.
 #include <vector>
 
-#include "fluidbed/busy_time.hpp"
+#include "fluidbed/core/busy_time.hpp"
 #include "fluidbed/cfd/gas_solver.hpp"
 #include "fluidbed/closures/particle_fluid_force.hpp"
 #include "fluidbed/coupling/coupling_config.hpp"

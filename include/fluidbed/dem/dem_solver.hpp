@@ -6,9 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "fluidbed/busy_time.hpp"
-#include "fluidbed/config.hpp"
-#include "fluidbed/dem/contact_force.hpp"
+#include "fluidbed/core/busy_time.hpp"
+#include "fluidbed/dem/contact_law.hpp"
 #include "fluidbed/dem/neighbor_list.hpp"
 #include "fluidbed/dem/particle_state.hpp"
 
@@ -18,11 +17,9 @@ struct DemSettings {
   Vec3 box_m = Vec3::Zero();
   Vec3 gravity_m_s2 = Vec3::Zero();
   Spherocylinder shape;
-  ContactConfig contact;
+  ContactSettings contact;
   double dt_s = 1e-5;
   double skin_m = 0.0;
-
-  static DemSettings from_config(const Config& config);
 };
 
 struct ContactStats {

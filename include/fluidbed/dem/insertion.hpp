@@ -4,7 +4,7 @@
 // implementation-defined std distributions).
 #include <cstdint>
 
-#include "fluidbed/config.hpp"
+#include "fluidbed/core/vec.hpp"
 #include "fluidbed/dem/particle_state.hpp"
 
 namespace fluidbed {
@@ -22,7 +22,16 @@ class RandomStream {
   std::uint64_t state_;
 };
 
+// Where and how many (particles.initial with type "generate" in a config).
+struct InsertionSettings {
+  long long count = 0;
+  Vec3 region_min = Vec3::Zero();
+  Vec3 region_max = Vec3::Zero();
+  std::uint64_t seed = 1;
+  long long max_attempts_per_particle = 10000;
+};
+
 // Throws std::runtime_error when the region cannot take the particles.
-ParticleState insert_random_particles(const GenerateConfig& config, const Spherocylinder& shape);
+ParticleState insert_random_particles(const InsertionSettings& config, const Spherocylinder& shape);
 
 }  // namespace fluidbed

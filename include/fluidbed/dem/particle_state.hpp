@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "fluidbed/shape.hpp"
-#include "fluidbed/vec.hpp"
+#include "fluidbed/core/shape.hpp"
+#include "fluidbed/core/vec.hpp"
 
 namespace fluidbed {
 

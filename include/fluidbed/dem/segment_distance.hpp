@@ -4,7 +4,7 @@
 // Inline: it runs once per listed pair per step, and a call boundary costs as much as the maths.
 #include <algorithm>
 
-#include "fluidbed/vec.hpp"
+#include "fluidbed/core/vec.hpp"
 
 namespace fluidbed {
 

@@ -3,8 +3,6 @@
 // repeats the uninterrupted run bit for bit (at the same thread count): the particles with their
 // forces, the DEM's persistent state, the gas solver's, the loop counters and the time series so
 // far. Layout and guarantees: docs/reliability.md. Written atomically (temporary + rename).
-#include <nlohmann/json.hpp>
-
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -44,11 +42,6 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& check
 // Checks the format, every dataset's shape against the counts in the file, and that every value
 // is finite; throws std::runtime_error naming the file and the problem.
 Checkpoint read_checkpoint(const std::filesystem::path& file);
-
-// A resumed run must use the checkpoint's config; only time.end and the output settings may
-// differ. Throws ConfigError naming the first key that differs otherwise.
-void check_resume_config(const nlohmann::json& config, const std::string& checkpoint_config_json,
-                         const std::string& checkpoint_file);
 
 // Puts the saved state into solvers built from the same config (particles replaced by the saved
 // ones). Throws std::runtime_error naming the file if the state does not fit them.

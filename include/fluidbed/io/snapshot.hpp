@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fluidbed/dem/particle_state.hpp"
-#include "fluidbed/shape.hpp"
+#include "fluidbed/core/shape.hpp"
 
 namespace fluidbed {
 

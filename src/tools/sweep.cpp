@@ -1,0 +1,297 @@
+#include "fluidbed/tools/sweep.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <set>
+#include <thread>
+
+#include "fluidbed/post/run_analysis.hpp"
+#include "fluidbed/run/config.hpp"
+#include "fluidbed/io/atomic_file.hpp"
+#include "fluidbed/io/subprocess.hpp"
+
+namespace fluidbed {
+
+namespace fs = std::filesystem;
+
+nlohmann::json expand_dotted_keys(const nlohmann::json& patch) {
+  if (!patch.is_object()) return patch;
+  nlohmann::json out = nlohmann::json::object();
+  for (auto it = patch.begin(); it != patch.end(); ++it) {
+    const std::string& key = it.key();
+    nlohmann::json value = expand_dotted_keys(it.value());
+    std::vector<std::string> parts;
+    std::size_t start = 0;
+    for (std::size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1) {
+      parts.push_back(key.substr(start, dot - start));
+    }
+    parts.push_back(key.substr(start));
+    nlohmann::json nested = std::move(value);
+    for (auto p = parts.rbegin(); p + 1 != parts.rend(); ++p) nested = nlohmann::json{{*p, std::move(nested)}};
+    // Two keys may open the same object ("gas.dt" and "gas.cells"): merge, do not replace.
+    nlohmann::json piece{{parts.front(), std::move(nested)}};
+    if (out.contains(parts.front()) && out[parts.front()].is_object() && piece[parts.front()].is_object()) {
+      out[parts.front()].merge_patch(piece[parts.front()]);
+    } else {
+      out[parts.front()] = std::move(piece[parts.front()]);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+nlohmann::json read_json(const fs::path& file, const std::string& what) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError("sweep: " + what + ": cannot open " + file.string());
+  try {
+    return nlohmann::json::parse(in, nullptr, true, true);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ConfigError("sweep: " + file.string() + " is not valid JSON: " + e.what());
+  }
+}
+
+bool valid_name(const std::string& n) {
+  if (n.empty() || n == "." || n == ".." || n == "analysis") return false;
+  return std::all_of(n.begin(), n.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+}
+
+}  // namespace
+
+SweepSpec load_sweep(const fs::path& file) {
+  SweepSpec s;
+  s.file = file;
+  const nlohmann::json j = read_json(file, "sweep file");
+  try {
+    const ConfigReader root(j, "");
+    s.base_file = root.string("base");
+    s.output_dir = root.string("output_dir", "runs/" + file.stem().string());
+    if (root.has("end_time")) s.end_time_s = root.positive("end_time");
+    if (root.has("common")) {
+      (void)root.child("common");  // checks that it is an object
+      s.common = j["common"];
+    }
+    const ConfigReader analysis = root.optional_child("analysis");
+    if (analysis.has("from")) s.analysis_from_s = analysis.non_negative("from", 0.0);
+    if (analysis.has("to")) s.analysis_to_s = analysis.positive("to");
+    analysis.reject_unknown_keys();
+    const auto& runs = j.contains("runs") ? j["runs"] : nlohmann::json();
+    if (!runs.is_array() || runs.empty()) root.fail("runs", "expected a non-empty array of {name, override}");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const ConfigReader r(runs[i], "runs[" + std::to_string(i) + "]");
+      SweepRun run;
+      run.name = r.string("name");
+      if (!valid_name(run.name)) r.fail("name", "\"" + run.name + "\": use letters, digits, _ - . (it names a folder)");
+      if (!names.insert(run.name).second) r.fail("name", "\"" + run.name + "\" is used twice");
+      run.label = r.string("label", run.name);
+      if (r.has("override")) {
+        (void)r.child("override");
+        run.override = runs[i]["override"];
+      }
+      r.reject_unknown_keys();
+      s.runs.push_back(std::move(run));
+    }
+    root.reject_unknown_keys({"runs"});
+  } catch (const ConfigError& e) {
+    std::string message = e.what();
+    if (message.rfind("config: ", 0) == 0) message.erase(0, 8);
+    throw ConfigError("sweep: " + file.string() + ": " + message);
+  }
+  s.base = read_json(s.base_file, "base");
+  if (!s.base.is_object()) throw ConfigError("sweep: base " + s.base_file.string() + ": expected a JSON object");
+  return s;
+}
+
+fs::path run_folder(const SweepSpec& spec, const SweepRun& run) { return spec.output_dir / run.name; }
+
+nlohmann::json merged_run_config(const SweepSpec& spec, const SweepRun& run) {
+  nlohmann::json c = spec.base;
+  c.merge_patch(expand_dotted_keys(spec.common));
+  c.merge_patch(expand_dotted_keys(run.override));
+  if (spec.end_time_s) c["time"]["end"] = *spec.end_time_s;
+  c["output"]["dir"] = run_folder(spec, run).string();
+  return c;
+}
+
+SweepRunState sweep_run_state(const fs::path& folder, const nlohmann::json& merged) {
+  if (!fs::exists(folder / "config.json")) return SweepRunState::not_started;
+  nlohmann::json ran;
+  try {
+    std::ifstream in(folder / "config.json");
+    ran = nlohmann::json::parse(in, nullptr, true, true);
+  } catch (const std::exception&) {
+    return SweepRunState::config_changed;
+  }
+  if (ran != merged) return SweepRunState::config_changed;
+  return fs::exists(folder / "final.h5") ? SweepRunState::finished : SweepRunState::unfinished;
+}
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+// Outputs of an earlier attempt, removed before a run starts again so that no stale snapshot of a
+// longer or different run survives among the new ones. Only names fluidbed writes are touched.
+void clear_run_folder(const fs::path& folder) {
+  std::error_code ignored;
+  for (const char* name : {"snapshots", "analysis"}) fs::remove_all(folder / name, ignored);
+  for (const char* name : {"config.json", "initial.h5", "final.h5", "timeseries.csv", "profiles.h5", "run.xdmf",
+                           "particles.dump", "run.log", "sweep_input.json", "checkpoint.h5", "summary.json",
+                           "blowup.h5"}) {
+    fs::remove(folder / name, ignored);
+  }
+}
+
+}  // namespace
+
+int run_sweep(SweepSpec spec, const SweepOptions& o) {
+  std::ostream* log = o.log;
+  if (o.end_time_s) spec.end_time_s = o.end_time_s;
+  if (o.from_s) spec.analysis_from_s = o.from_s;
+  if (o.to_s) spec.analysis_to_s = o.to_s;
+
+  // Every run's config is checked before anything runs: a typo in the fourth run must not
+  // surface hours into the sweep.
+  std::vector<nlohmann::json> configs;
+  for (const auto& run : spec.runs) {
+    nlohmann::json c = merged_run_config(spec, run);
+    try {
+      parse_config(c, run_folder(spec, run).string());
+    } catch (const ConfigError& e) {
+      throw ConfigError("sweep run " + run.name + ": " + e.what());
+    }
+    configs.push_back(std::move(c));
+  }
+
+  std::vector<std::size_t> pending;
+  std::vector<bool> resume(spec.runs.size(), false);
+  for (std::size_t i = 0; i < spec.runs.size(); ++i) {
+    const fs::path folder = run_folder(spec, spec.runs[i]);
+    const SweepRunState state = sweep_run_state(folder, configs[i]);
+    if (state == SweepRunState::finished) {
+      if (log) *log << "sweep: " << spec.runs[i].name << ": finished earlier, kept (" << folder.string() << ")\n";
+      continue;
+    }
+    // An interrupted run of the same config continues from its last checkpoint (bit for bit, as if
+    // it had not stopped); without one it starts again.
+    resume[i] = state == SweepRunState::unfinished && fs::exists(folder / "checkpoint.h5");
+    if (log && state == SweepRunState::unfinished) {
+      *log << "sweep: " << spec.runs[i].name << (resume[i] ? ": unfinished, resumed from its checkpoint\n" : ": unfinished, run again\n");
+    }
+    if (log && state == SweepRunState::config_changed) {
+      *log << "sweep: " << spec.runs[i].name << ": its config changed since it ran, run again\n";
+    }
+    pending.push_back(i);
+  }
+
+  const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
+  const int cores = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads_per_run = std::max(1, cores / jobs);
+  const fs::path exe = current_executable();
+
+  struct sigaction action {}, old_int {}, old_term {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;  // no SA_RESTART: waitpid returns on a signal
+  g_stop = 0;
+  sigaction(SIGINT, &action, &old_int);
+  sigaction(SIGTERM, &action, &old_term);
+
+  using Clock = std::chrono::steady_clock;
+  std::map<pid_t, std::pair<std::size_t, Clock::time_point>> running;
+  std::vector<std::string> failed;
+  std::size_t next = 0;
+  while ((next < pending.size() || !running.empty()) && !g_stop) {
+    while (next < pending.size() && static_cast<int>(running.size()) < jobs && !g_stop) {
+      const std::size_t i = pending[next++];
+      const SweepRun& run = spec.runs[i];
+      const fs::path folder = run_folder(spec, run);
+      if (!resume[i]) clear_run_folder(folder);
+      fs::create_directories(folder);
+      write_text_file_atomically(folder / "sweep_input.json", configs[i].dump(2) + "\n");
+      const std::vector<std::string> argv{exe.string(), "run", (folder / "sweep_input.json").string(),
+                                          resume[i] ? "--resume" : "--output", folder.string(), "--threads",
+                                          std::to_string(threads_per_run)};
+      const pid_t pid = spawn_process(argv, folder / "run.log");
+      running[pid] = {i, Clock::now()};
+      if (log) {
+        *log << "sweep: " << run.name << ": started (" << threads_per_run << " thread(s), log "
+             << (folder / "run.log").string() << ")\n";
+        log->flush();
+      }
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const auto [i, start] = it->second;
+    running.erase(it);
+    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+    const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    const SweepRun& run = spec.runs[i];
+    if (rc == 0 && fs::exists(run_folder(spec, run) / "final.h5")) {
+      if (log) *log << "sweep: " << run.name << ": finished in " << wall << " s\n";
+    } else {
+      failed.push_back(run.name);
+      if (log) *log << "sweep: " << run.name << ": failed (exit status " << rc << "), see " << (run_folder(spec, run) / "run.log").string() << "\n";
+    }
+    if (log) log->flush();
+  }
+  if (g_stop) {
+    for (const auto& [pid, entry] : running) ::kill(pid, SIGTERM);
+    for (const auto& [pid, entry] : running) wait_process(pid);
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+    if (log) *log << "sweep: interrupted; finished runs are kept, run the same command again to resume\n";
+    return 130;
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+
+  if (!o.analyze) return failed.empty() ? 0 : 1;
+  AnalyzeOptions ao;
+  ao.from_s = spec.analysis_from_s;
+  ao.to_s = spec.analysis_to_s;
+  std::vector<RunAnalysis> analyses;
+  for (std::size_t i = 0; i < spec.runs.size(); ++i) {
+    const SweepRun& run = spec.runs[i];
+    if (std::find(failed.begin(), failed.end(), run.name) != failed.end()) continue;
+    analyses.push_back(analyze_run(run_folder(spec, run), run.label, ao));
+  }
+  if (analyses.empty()) {
+    if (log) *log << "sweep: no finished run to analyse\n";
+    return 1;
+  }
+  const fs::path out = spec.output_dir / "analysis";
+  const AnalysisOutputs written = write_analysis(analyses, out, o.plots);
+  if (log) {
+    print_analysis_summary(*log, analyses);
+    for (const auto& w : written.warnings) *log << "sweep: warning: " << w << "\n";
+    *log << "sweep: analysis in " << out.string() << ":";
+    for (const auto& f : written.files) *log << " " << f.filename().string();
+    *log << "\n";
+  }
+  if (!failed.empty()) {
+    if (log) *log << "sweep: " << failed.size() << " run(s) failed; the analysis covers the others\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace fluidbed
