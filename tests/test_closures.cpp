@@ -4,6 +4,7 @@
 
 #include "fluidbed/closures/drag.hpp"
 #include "fluidbed/closures/lift.hpp"
+#include "fluidbed/closures/particle_fluid_force.hpp"
 #include "fluidbed/core/shape.hpp"
 
 namespace fluidbed {
@@ -51,6 +52,42 @@ TEST(Closures, DragAndLiftCoefficientsMatchCheckValues) {
   }
 }
 
+// The same check values through particle_fluid_force, the function the coupling calls per particle:
+// a slip of the speed that gives Re at eps_f = 1, at angle alpha to the axis.
+TEST(Closures, ForceOfARunMatchesCheckValues) {
+  const Spherocylinder s = paper();
+  const FluidProperties air{1.2, 1.8e-5};
+  for (const CheckRow& r : kRows) {
+    const double alpha = r.alpha_deg * kDeg;
+    const double speed = r.re * air.viscosity_pa_s / (air.density_kg_m3 * s.volume_equivalent_diameter());
+    const Vec3 axis(std::sin(alpha), 0.0, std::cos(alpha));
+    const Vec3 slip(0.0, 0.0, speed);
+    ForceModel model;
+    model.lift = LiftModel::Zastawny;
+    const ParticleFluidForce zastawny = particle_fluid_force(slip, axis, 1.0, s, air, model);
+    model.lift = LiftModel::Hoerner;
+    const ParticleFluidForce hoerner = particle_fluid_force(slip, axis, 1.0, s, air, model);
+    EXPECT_NEAR(zastawny.reynolds / r.re, 1.0, 1e-12);
+    expect_relative(zastawny.drag_coefficient, r.cd, 1e-5, r, "C_D of a run");
+    expect_relative(zastawny.lift_coefficient, r.cl_zastawny, 1e-5, r, "C_L zastawny of a run");
+    expect_relative(hoerner.lift_coefficient, r.cl_hoerner, 1e-5, r, "C_L hoerner of a run");
+    // F_D = K v_rel with K = 1/2 rho A eps^(1-chi) C_D |v| (Eq. 10 at eps = 1).
+    const double area = 0.25 * 3.14159265358979323846 * std::pow(s.volume_equivalent_diameter(), 2);
+    EXPECT_NEAR(zastawny.drag_per_slip / (0.5 * air.density_kg_m3 * area * r.cd * speed), 1.0, 1e-5);
+  }
+}
+
+// Without slip the drag per slip keeps its finite Stokes limit (the Stokes terms of C_D |v|).
+TEST(Closures, DragPerSlipIsFiniteWithoutSlip) {
+  const Spherocylinder s = paper();
+  const FluidProperties air{1.2, 1.8e-5};
+  const ParticleFluidForce still = particle_fluid_force(Vec3::Zero(), Vec3::UnitZ(), 0.6, s, air, ForceModel{});
+  const ParticleFluidForce creeping = particle_fluid_force(Vec3(0, 0, 1e-9), Vec3::UnitZ(), 0.6, s, air, ForceModel{});
+  ASSERT_TRUE(std::isfinite(still.drag_per_slip));
+  EXPECT_GT(still.drag_per_slip, 0.0);
+  EXPECT_NEAR(creeping.drag_per_slip / still.drag_per_slip, 1.0, 1e-3);
+}
+
 TEST(Closures, SphereDragIsTheStandardCurve) {
   // Phi = Phi_perp = 1: C_D = 24/Re + 3/sqrt(Re) + 0.42, within the spread of the standard curve.
   EXPECT_NEAR(hoelzer_sommerfeld_drag_coefficient(0.01, 1, 1), 2400 + 30 + 0.42, 1e-9);
@@ -81,9 +118,9 @@ TEST(Closures, LiftVanishesWhereItsDirectionIsUndefined) {
 
 TEST(Closures, VoidageFactorUsesTheNamedExponent) {
   const double eps = 0.5, re = 100;
-  EXPECT_NEAR(di_felice_voidage_factor(eps, re, kDiFeliceExponentOffsetPaper), std::pow(eps, 1 - di_felice_chi(re)), 1e-15);
-  EXPECT_NEAR(di_felice_voidage_factor(eps, re, kDiFeliceExponentOffsetCfdem), std::pow(eps, 2 - di_felice_chi(re)), 1e-15);
-  EXPECT_EQ(di_felice_voidage_factor(1.0, re, 1.0), 1.0);
+  EXPECT_NEAR(di_felice_voidage_factor(eps, di_felice_chi(re), kDiFeliceExponentOffsetPaper), std::pow(eps, 1 - di_felice_chi(re)), 1e-15);
+  EXPECT_NEAR(di_felice_voidage_factor(eps, di_felice_chi(re), kDiFeliceExponentOffsetCfdem), std::pow(eps, 2 - di_felice_chi(re)), 1e-15);
+  EXPECT_EQ(di_felice_voidage_factor(1.0, di_felice_chi(re), 1.0), 1.0);
 }
 
 }  // namespace

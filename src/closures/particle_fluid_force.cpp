@@ -23,12 +23,8 @@ ParticleFluidForce particle_fluid_force(const Vec3& slip, const Vec3& axis, doub
   f.reynolds = re_per_speed * speed;
   f.chi = di_felice_chi(f.reynolds);  // 3.7 in the Re -> 0 limit (log10(0) = -inf)
   const double area = 0.25 * kPi * d * d;
-  const double voidage = std::pow(eps, model.voidage_exponent_offset - f.chi);
-  // C_D |v| written so that it stays finite as |v| -> 0 (the Stokes terms of Eq. 9 go as 1/Re).
-  const double inverse_re_per_speed = 1.0 / re_per_speed;
-  const double cd_times_speed = (8.0 / std::sqrt(phi_perp) + 16.0 / std::sqrt(phi)) * inverse_re_per_speed +
-                                3.0 / std::pow(phi, 0.75) * std::sqrt(speed * inverse_re_per_speed) +
-                                0.42 * std::pow(10.0, 0.4 * std::pow(-std::log10(phi), 0.2)) / phi_perp * speed;
+  const double voidage = di_felice_voidage_factor(eps, f.chi, model.voidage_exponent_offset);
+  const double cd_times_speed = hoelzer_sommerfeld_drag_coefficient_times_speed(re_per_speed, speed, phi, phi_perp);
   f.drag_per_slip = 0.5 * fluid.density_kg_m3 * voidage * area * cd_times_speed;
   if (speed == 0.0) return f;
   f.drag_coefficient = cd_times_speed / speed;

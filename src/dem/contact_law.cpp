@@ -25,4 +25,24 @@ ContactLaw make_contact_law(const ContactSettings& config, double particle_mass_
   return law;
 }
 
+void contact_forces(const ContactCoefficients& c, double dt_s, ContactBatch& b, std::size_t count) {
+  double* __restrict nx = b.nx.data();
+  double* __restrict ny = b.ny.data();
+  double* __restrict nz = b.nz.data();
+  double* __restrict vx = b.vx.data();
+  double* __restrict vy = b.vy.data();
+  double* __restrict vz = b.vz.data();
+  double* __restrict sx = b.sx.data();
+  double* __restrict sy = b.sy.data();
+  double* __restrict sz = b.sz.data();
+  double* __restrict fx = b.fx.data();
+  double* __restrict fy = b.fy.data();
+  double* __restrict fz = b.fz.data();
+  const double* __restrict overlap = b.overlap.data();
+#pragma omp simd
+  for (std::size_t k = 0; k < count; ++k) {
+    contact_law(c, dt_s, nx[k], ny[k], nz[k], overlap[k], vx[k], vy[k], vz[k], sx[k], sy[k], sz[k], fx[k], fy[k], fz[k]);
+  }
+}
+
 }  // namespace fluidbed

@@ -74,65 +74,6 @@ void DemSolver::update_neighbors(ParticleState& p) {
   }
 }
 
-namespace {
-
-// The contact law of contact_force() over a batch of contacts, written without branches (selects
-// instead) so that the loop vectorises; same formulas, so the same results up to round-off.
-void contact_forces(const ContactCoefficients& law, double dt, ContactBatch& b, std::size_t count) {
-  const double k_n = law.k_n, eta_n = law.eta_n, k_t = law.k_t, eta_t = law.eta_t, mu = law.mu;
-  const bool spring_follows_cap = k_t > 0.0;
-  const double inverse_k_t = spring_follows_cap ? 1.0 / k_t : 0.0;
-  double* __restrict nx = b.nx.data();
-  double* __restrict ny = b.ny.data();
-  double* __restrict nz = b.nz.data();
-  double* __restrict vx = b.vx.data();
-  double* __restrict vy = b.vy.data();
-  double* __restrict vz = b.vz.data();
-  double* __restrict sx = b.sx.data();
-  double* __restrict sy = b.sy.data();
-  double* __restrict sz = b.sz.data();
-  double* __restrict fx = b.fx.data();
-  double* __restrict fy = b.fy.data();
-  double* __restrict fz = b.fz.data();
-  const double* __restrict overlap = b.overlap.data();
-#pragma omp simd
-  for (std::size_t c = 0; c < count; ++c) {
-    const double vn = vx[c] * nx[c] + vy[c] * ny[c] + vz[c] * nz[c];
-    const double fn = k_n * overlap[c] + eta_n * vn;
-    const double vtx = vx[c] - vn * nx[c], vty = vy[c] - vn * ny[c], vtz = vz[c] - vn * nz[c];
-    // The old spring, turned into the current tangent plane at its old length.
-    double tx = sx[c], ty = sy[c], tz = sz[c];
-    const double old_length_sq = tx * tx + ty * ty + tz * tz;
-    const double along_normal = tx * nx[c] + ty * ny[c] + tz * nz[c];
-    tx -= along_normal * nx[c];
-    ty -= along_normal * ny[c];
-    tz -= along_normal * nz[c];
-    const double new_length_sq = tx * tx + ty * ty + tz * tz;
-    const double rescale = new_length_sq > 0.0 ? std::sqrt(old_length_sq / (new_length_sq > 0.0 ? new_length_sq : 1.0)) : 1.0;
-    tx = tx * rescale + vtx * dt;
-    ty = ty * rescale + vty * dt;
-    tz = tz * rescale + vtz * dt;
-    double ftx = -k_t * tx - eta_t * vtx, fty = -k_t * ty - eta_t * vty, ftz = -k_t * tz - eta_t * vtz;
-    const double cap = mu * std::abs(fn);
-    const double ft_size_sq = ftx * ftx + fty * fty + ftz * ftz;
-    const bool sliding = ft_size_sq > cap * cap;
-    const double shrink = sliding ? cap / std::sqrt(ft_size_sq > 0.0 ? ft_size_sq : 1.0) : 1.0;
-    ftx *= shrink;
-    fty *= shrink;
-    ftz *= shrink;
-    // Sliding: the spring keeps only the elastic part that the capped force implies.
-    const bool reset = sliding && spring_follows_cap;
-    sx[c] = reset ? -(ftx + eta_t * vtx) * inverse_k_t : tx;
-    sy[c] = reset ? -(fty + eta_t * vty) * inverse_k_t : ty;
-    sz[c] = reset ? -(ftz + eta_t * vtz) * inverse_k_t : tz;
-    fx[c] = -fn * nx[c] + ftx;
-    fy[c] = -fn * ny[c] + fty;
-    fz[c] = -fn * nz[c] + ftz;
-  }
-}
-
-}  // namespace
-
 void DemSolver::compute_forces(ParticleState& p) {
   const std::size_t n = p.size();
   const Spherocylinder& shape = settings_.shape;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fluidbed/core/cell_bins.hpp"
 #include "fluidbed/dem/segment_distance.hpp"
 
 namespace fluidbed {
@@ -41,15 +42,9 @@ ParticleState insert_random_particles(const InsertionSettings& config, const Sph
   const double contact_sq = 4.0 * radius * radius;
   const Vec3 lo = config.region_min, hi = config.region_max;
 
-  // Hash grid over the region with cells as large as the interaction range.
-  const double edge = shape.shaft_length_m + 2.0 * radius;
-  int cells[3];
-  for (int a = 0; a < 3; ++a) cells[a] = std::max(1, static_cast<int>((hi[a] - lo[a]) / edge));
-  auto cell_of = [&](const Vec3& x, int a) {
-    const double f = (x[a] - lo[a]) / (hi[a] - lo[a]);
-    return std::clamp(static_cast<int>(f * cells[a]), 0, cells[a] - 1);
-  };
-  std::vector<std::vector<int>> grid(static_cast<std::size_t>(cells[0]) * cells[1] * cells[2]);
+  // Cells as large as the interaction range, filled as particles are placed.
+  const CellBins bins = CellBins::with_min_edge(lo, hi - lo, shape.shaft_length_m + 2.0 * radius);
+  std::vector<std::vector<int>> placed_in_cell(bins.count());
 
   ParticleState p;
   p.resize(count);
@@ -69,23 +64,19 @@ ParticleState insert_random_particles(const InsertionSettings& config, const Sph
         centre[a] = lo[a] + reach + span * rng.uniform();
       }
       if (!fits) continue;
-      const int c[3] = {cell_of(centre, 0), cell_of(centre, 1), cell_of(centre, 2)};
       bool free = true;
-      for (int dz = -1; dz <= 1 && free; ++dz)
-        for (int dy = -1; dy <= 1 && free; ++dy)
-          for (int dx = -1; dx <= 1 && free; ++dx) {
-            const int x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
-            if (x < 0 || y < 0 || z < 0 || x >= cells[0] || y >= cells[1] || z >= cells[2]) continue;
-            for (int j : grid[(static_cast<std::size_t>(z) * cells[1] + y) * cells[0] + x]) {
-              const auto cp = segment_closest_points(centre, axis, half, p.position[j], p.axis(j), half);
-              if (cp.distance_squared <= contact_sq) { free = false; break; }
-            }
-          }
+      bins.for_each_cell_around(centre, [&](std::size_t c) {
+        for (int j : placed_in_cell[c]) {
+          if (!free) return;
+          const auto cp = segment_closest_points(centre, axis, half, p.position[j], p.axis(j), half);
+          if (cp.distance_squared <= contact_sq) free = false;
+        }
+      });
       if (!free) continue;
       p.id[placed] = static_cast<std::int64_t>(placed);
       p.position[placed] = centre;
       p.orientation[placed] = orientation_from_axis(axis);
-      grid[(static_cast<std::size_t>(c[2]) * cells[1] + c[1]) * cells[0] + c[0]].push_back(static_cast<int>(placed));
+      placed_in_cell[bins.cell_of(centre)].push_back(static_cast<int>(placed));
       done = true;
     }
     if (!done) {

@@ -15,30 +15,8 @@ void NeighborList::build(const ParticleState& p, const std::vector<Vec3>& axes, 
   const double list_range = 2.0 * shape.radius_m + skin_m;
   // Two centres whose shafts are within list_range are at most L + list_range apart.
   const double cell_edge = shape.shaft_length_m + list_range;
-  int cells[3];
-  for (int a = 0; a < 3; ++a) cells[a] = std::max(1, static_cast<int>(std::floor(box_m[a] / cell_edge)));
-  const Vec3 inv_edge(cells[0] / box_m[0], cells[1] / box_m[1], cells[2] / box_m[2]);
-  const int cell_count = cells[0] * cells[1] * cells[2];
-
-  auto cell_coord = [&](const Vec3& x, int a) {
-    // Particles may poke out of the box by an overlap; they belong to the boundary cell.
-    return std::clamp(static_cast<int>(std::floor(x[a] * inv_edge[a])), 0, cells[a] - 1);
-  };
-
-  particle_cell_.resize(n);
-  cell_start_.assign(cell_count + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& x = p.position[i];
-    const int c = (cell_coord(x, 2) * cells[1] + cell_coord(x, 1)) * cells[0] + cell_coord(x, 0);
-    particle_cell_[i] = c;
-    ++cell_start_[c + 1];
-  }
-  for (int c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_particles_.resize(n);
-  {
-    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[particle_cell_[i]]++] = static_cast<int>(i);
-  }
+  const CellBins bins = CellBins::with_min_edge(Vec3::Zero(), box_m, cell_edge);
+  binned_.sort(bins, p.position);
 
   end_a_at_build_.resize(n);
   end_b_at_build_.resize(n);
@@ -53,28 +31,13 @@ void NeighborList::build(const ParticleState& p, const std::vector<Vec3>& axes, 
     end_b_at_build_[i] = xi + half * ui;
     std::vector<int>& mine = per_particle_[i];
     mine.clear();
-    const int ci[3] = {cell_coord(xi, 0), cell_coord(xi, 1), cell_coord(xi, 2)};
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int cz = ci[2] + dz;
-      if (cz < 0 || cz >= cells[2]) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int cy = ci[1] + dy;
-        if (cy < 0 || cy >= cells[1]) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int cx = ci[0] + dx;
-          if (cx < 0 || cx >= cells[0]) continue;
-          const int c = (cz * cells[1] + cy) * cells[0] + cx;
-          for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-            const int j = cell_particles_[k];
-            if (j <= static_cast<int>(i)) continue;
-            const Vec3& xj = p.position[j];
-            if ((xj - xi).squaredNorm() > (cell_edge * cell_edge)) continue;
-            const auto cp = segment_closest_points(xi, ui, half, xj, axes[j], half);
-            if (cp.distance_squared < range_sq) mine.push_back(j);
-          }
-        }
-      }
-    }
+    binned_.for_each_near(bins, xi, [&](int j) {
+      if (j <= static_cast<int>(i)) return;
+      const Vec3& xj = p.position[j];
+      if ((xj - xi).squaredNorm() > (cell_edge * cell_edge)) return;
+      const auto cp = segment_closest_points(xi, ui, half, xj, axes[j], half);
+      if (cp.distance_squared < range_sq) mine.push_back(j);
+    });
     std::sort(mine.begin(), mine.end());
   }
 

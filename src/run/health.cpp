@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "fluidbed/dem/contact_law.hpp"
-#include "fluidbed/dem/segment_distance.hpp"
+#include "fluidbed/dem/deepest_overlap.hpp"
 
 namespace fluidbed {
 
@@ -134,62 +134,6 @@ std::optional<std::string> dem_time_step_warning(const Config& config) {
   if (config.dem.dt_s <= collision_time_s(config) / kMinStepsPerCollision) return std::nullopt;
   return "dem.dt is large for the contact spring: " + collision_criterion(config) +
          "; contacts will be poorly resolved and the run may blow up";
-}
-
-std::optional<PairOverlap> deepest_pair_overlap(const ParticleState& p, const Spherocylinder& shape, const Vec3& box) {
-  const std::size_t n = p.size();
-  const double half = 0.5 * shape.shaft_length_m;
-  const double range = 2.0 * shape.radius_m;
-  const double edge = shape.shaft_length_m + range;  // centres of touching particles are closer
-  // Enough cells to keep the search linear, but never more than a few per particle (a huge box
-  // with a handful of particles must not allocate a huge grid).
-  int cells[3];
-  for (int a = 0; a < 3; ++a) cells[a] = std::clamp(static_cast<int>(box[a] / edge), 1, 1024);
-  const double limit = std::max<double>(8.0 * static_cast<double>(n), 1.0);
-  while (static_cast<double>(cells[0]) * cells[1] * cells[2] > limit) {
-    int* largest = std::max_element(cells, cells + 3);
-    *largest = std::max(1, *largest / 2);
-  }
-  auto coord = [&](double x, int a) {
-    const double s = x / box[a] * cells[a];
-    if (!(s > 0.0)) return 0;  // also NaN
-    return s >= cells[a] ? cells[a] - 1 : static_cast<int>(s);
-  };
-  const std::size_t cell_count = static_cast<std::size_t>(cells[0]) * cells[1] * cells[2];
-  std::vector<std::size_t> start(cell_count + 1, 0), order(n), cell_of(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& x = p.position[i];
-    cell_of[i] = (static_cast<std::size_t>(coord(x.z(), 2)) * cells[1] + coord(x.y(), 1)) * cells[0] + coord(x.x(), 0);
-    ++start[cell_of[i] + 1];
-  }
-  for (std::size_t c = 0; c < cell_count; ++c) start[c + 1] += start[c];
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order[fill[cell_of[i]]++] = i;
-  }
-  std::optional<PairOverlap> best;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& xi = p.position[i];
-    if (!finite(xi)) continue;
-    const Vec3 ui = p.axis(i);
-    const int ci[3] = {coord(xi.x(), 0), coord(xi.y(), 1), coord(xi.z(), 2)};
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int c3[3] = {ci[0] + dx, ci[1] + dy, ci[2] + dz};
-          if (c3[0] < 0 || c3[1] < 0 || c3[2] < 0 || c3[0] >= cells[0] || c3[1] >= cells[1] || c3[2] >= cells[2]) continue;
-          const std::size_t c = (static_cast<std::size_t>(c3[2]) * cells[1] + c3[1]) * cells[0] + c3[0];
-          for (std::size_t k = start[c]; k < start[c + 1]; ++k) {
-            const std::size_t j = order[k];
-            if (j <= i || !finite(p.position[j])) continue;
-            if ((p.position[j] - xi).squaredNorm() >= edge * edge) continue;
-            const auto cp = segment_closest_points(xi, ui, half, p.position[j], p.axis(j), half);
-            const double overlap = range - std::sqrt(cp.distance_squared);
-            if (overlap > 0.0 && (!best || overlap > best->overlap_m)) best = PairOverlap{i, j, overlap};
-          }
-        }
-  }
-  return best;
 }
 
 std::optional<std::string> check_particles(const ParticleState& p, const ContactStats& stats, const Config& config,

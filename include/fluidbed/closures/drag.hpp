@@ -4,12 +4,23 @@
 
 namespace fluidbed::closures {
 
-// Hoelzer & Sommerfeld (2008) drag coefficient of a non-spherical particle (Eq. 9).
-// sphericity: Phi; crosswise_sphericity: Phi_perp at the current angle of attack.
+// Hoelzer & Sommerfeld (2008) drag coefficient of a non-spherical particle (Eq. 9) times the slip
+// speed, with Re = re_per_speed * speed: the Stokes terms of C_D go as 1/Re, so C_D |v| stays
+// finite as the slip vanishes, and the drag per slip K = 1/2 rho A eps^(..) C_D |v| is the form the
+// coupling needs (F_D = K v_rel). sphericity: Phi; crosswise_sphericity: Phi_perp at the current
+// angle of attack.
+inline double hoelzer_sommerfeld_drag_coefficient_times_speed(double re_per_speed, double speed, double sphericity,
+                                                              double crosswise_sphericity) {
+  const double phi = sphericity, phi_perp = crosswise_sphericity;
+  const double inverse_re_per_speed = 1.0 / re_per_speed;
+  return (8.0 / std::sqrt(phi_perp) + 16.0 / std::sqrt(phi)) * inverse_re_per_speed +
+         3.0 / std::pow(phi, 0.75) * std::sqrt(speed * inverse_re_per_speed) +
+         0.42 * std::pow(10.0, 0.4 * std::pow(-std::log10(phi), 0.2)) / phi_perp * speed;
+}
+
+// Eq. 9 itself: C_D at Reynolds number `reynolds` (the same expression at unit speed).
 inline double hoelzer_sommerfeld_drag_coefficient(double reynolds, double sphericity, double crosswise_sphericity) {
-  const double re = reynolds, phi = sphericity, phi_perp = crosswise_sphericity;
-  return 8.0 / (re * std::sqrt(phi_perp)) + 16.0 / (re * std::sqrt(phi)) + 3.0 / (std::sqrt(re) * std::pow(phi, 0.75)) +
-         0.42 * std::pow(10.0, 0.4 * std::pow(-std::log10(phi), 0.2)) / phi_perp;
+  return hoelzer_sommerfeld_drag_coefficient_times_speed(reynolds, 1.0, sphericity, crosswise_sphericity);
 }
 
 // Di Felice (1994) exponent chi (Eq. 11).
@@ -24,8 +35,9 @@ inline double di_felice_chi(double reynolds) {
 inline constexpr double kDiFeliceExponentOffsetPaper = 1.0;
 inline constexpr double kDiFeliceExponentOffsetCfdem = 2.0;
 
-inline double di_felice_voidage_factor(double void_fraction, double reynolds, double exponent_offset) {
-  return std::pow(void_fraction, exponent_offset - di_felice_chi(reynolds));
+// chi: di_felice_chi(Re) of the same particle (its callers need chi too).
+inline double di_felice_voidage_factor(double void_fraction, double chi, double exponent_offset) {
+  return std::pow(void_fraction, exponent_offset - chi);
 }
 
 }  // namespace fluidbed::closures

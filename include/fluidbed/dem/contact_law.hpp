@@ -3,6 +3,8 @@
 // with history and dashpot capped by Coulomb friction. One law for particle-particle and
 // particle-wall contacts; a wall is a body of infinite mass at rest.
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 #include "fluidbed/core/vec.hpp"
 
@@ -40,35 +42,87 @@ struct ContactLaw {
 
 ContactLaw make_contact_law(const ContactSettings& config, double particle_mass_kg);
 
-// Force on body 1 from body 2 at one contact. normal points from 1 to 2; overlap > 0;
-// v12 is the velocity of body 1 relative to body 2 at the contact point. tangential_spring is
-// this contact's accumulated elastic tangential displacement: rotated into the current tangent
-// plane, advanced by v12_t dt, and rescaled when the Coulomb cap holds.
-__attribute__((always_inline)) inline Vec3 contact_force(const ContactCoefficients& c, const Vec3& normal, double overlap_m,
-                          const Vec3& v12, double dt_s, Vec3& tangential_spring) {
-  const double vn = v12.dot(normal);
+// The law at one contact (Eqs. 3-5), on plain numbers: the only place it is written. Force on body
+// 1 from body 2; n points from 1 to 2; overlap > 0; v is the velocity of body 1 relative to body 2
+// at the contact point; s is the contact's accumulated elastic tangential displacement (in/out):
+// turned into the current tangent plane at its old length (a rotating contact frame neither
+// creates nor destroys stored energy), advanced by v_t dt, and reset to the elastic part of the
+// capped force when the contact slides. Written without branches (selects instead), so that the
+// batch loop over it vectorises; the single-contact form calls the same code.
+__attribute__((always_inline)) inline void contact_law(const ContactCoefficients& c, double dt_s, double nx, double ny,
+                                                       double nz, double overlap_m, double vx, double vy, double vz,
+                                                       double& sx, double& sy, double& sz, double& fx, double& fy,
+                                                       double& fz) {
+  const double vn = vx * nx + vy * ny + vz * nz;
   const double fn = c.k_n * overlap_m + c.eta_n * vn;  // > 0 pushes the bodies apart
-  const Vec3 vt = v12 - vn * normal;
-
-  // Keep only the part of the old spring in the current tangent plane, at its old length, so a
-  // rotating contact frame does not create or destroy stored elastic energy.
-  const double old_length_sq = tangential_spring.squaredNorm();
-  if (old_length_sq > 0.0) {
-    tangential_spring -= tangential_spring.dot(normal) * normal;
-    const double new_length_sq = tangential_spring.squaredNorm();
-    if (new_length_sq > 0.0) tangential_spring *= std::sqrt(old_length_sq / new_length_sq);
-  }
-  tangential_spring += vt * dt_s;
-
-  Vec3 ft = -c.k_t * tangential_spring - c.eta_t * vt;
-  const double ft_cap = c.mu * std::abs(fn);
-  const double ft_size_sq = ft.squaredNorm();
-  if (ft_size_sq > ft_cap * ft_cap) {
-    ft *= ft_cap / std::sqrt(ft_size_sq);
-    // Sliding: the spring keeps only the elastic part that the capped force implies.
-    if (c.k_t > 0.0) tangential_spring = -(ft + c.eta_t * vt) / c.k_t;
-  }
-  return -fn * normal + ft;
+  const double vtx = vx - vn * nx, vty = vy - vn * ny, vtz = vz - vn * nz;
+  double tx = sx, ty = sy, tz = sz;
+  const double old_length_sq = tx * tx + ty * ty + tz * tz;
+  const double along_normal = tx * nx + ty * ny + tz * nz;
+  tx -= along_normal * nx;
+  ty -= along_normal * ny;
+  tz -= along_normal * nz;
+  const double new_length_sq = tx * tx + ty * ty + tz * tz;
+  const double rescale = new_length_sq > 0.0 ? std::sqrt(old_length_sq / (new_length_sq > 0.0 ? new_length_sq : 1.0)) : 1.0;
+  tx = tx * rescale + vtx * dt_s;
+  ty = ty * rescale + vty * dt_s;
+  tz = tz * rescale + vtz * dt_s;
+  double ftx = -c.k_t * tx - c.eta_t * vtx, fty = -c.k_t * ty - c.eta_t * vty, ftz = -c.k_t * tz - c.eta_t * vtz;
+  const double cap = c.mu * std::abs(fn);
+  const double ft_size_sq = ftx * ftx + fty * fty + ftz * ftz;
+  const bool sliding = ft_size_sq > cap * cap;
+  const double shrink = sliding ? cap / std::sqrt(ft_size_sq > 0.0 ? ft_size_sq : 1.0) : 1.0;
+  ftx *= shrink;
+  fty *= shrink;
+  ftz *= shrink;
+  // Sliding: the spring keeps only the elastic part that the capped force implies (none without
+  // a tangential spring).
+  const bool reset = sliding && c.k_t > 0.0;
+  const double inverse_k_t = c.k_t > 0.0 ? 1.0 / c.k_t : 0.0;
+  sx = reset ? -(ftx + c.eta_t * vtx) * inverse_k_t : tx;
+  sy = reset ? -(fty + c.eta_t * vty) * inverse_k_t : ty;
+  sz = reset ? -(ftz + c.eta_t * vtz) * inverse_k_t : tz;
+  fx = -fn * nx + ftx;
+  fy = -fn * ny + fty;
+  fz = -fn * nz + ftz;
 }
+
+// The law at a single contact (walls; tests): normal from 1 to 2, v12 of body 1 relative to 2.
+__attribute__((always_inline)) inline Vec3 contact_force(const ContactCoefficients& c, const Vec3& normal, double overlap_m,
+                                                         const Vec3& v12, double dt_s, Vec3& tangential_spring) {
+  Vec3 f;
+  contact_law(c, dt_s, normal.x(), normal.y(), normal.z(), overlap_m, v12.x(), v12.y(), v12.z(), tangential_spring.x(),
+              tangential_spring.y(), tangential_spring.z(), f.x(), f.y(), f.z());
+  return f;
+}
+
+// The touching pairs of a block of rows, one array per quantity (see DemSolver::compute_forces):
+// the batch form of the law reads normal, overlap, relative velocity and spring, and writes the
+// spring and the force on particle i.
+struct ContactBatch {
+  std::vector<std::size_t> pair, i, j;
+  std::vector<double> t1, t2, nx, ny, nz, overlap, ax_i, ay_i, az_i, ax_j, ay_j, az_j, vx, vy, vz, sx, sy, sz, fx, fy, fz;
+
+  void resize(std::size_t capacity) {
+    if (pair.size() >= capacity) return;
+    for (auto* v : {&pair, &i, &j}) v->resize(capacity);
+    for (auto* v : {&t1, &t2, &nx, &ny, &nz, &overlap, &ax_i, &ay_i, &az_i, &ax_j, &ay_j, &az_j, &vx, &vy, &vz, &sx, &sy, &sz, &fx,
+                    &fy, &fz}) {
+      v->resize(capacity);
+    }
+  }
+  void store(std::size_t c, const Vec3& normal, double overlap_m, const Vec3& arm_i, const Vec3& arm_j, const Vec3& v_rel,
+             const Vec3& spring) {
+    nx[c] = normal.x(), ny[c] = normal.y(), nz[c] = normal.z();
+    overlap[c] = overlap_m;
+    ax_i[c] = arm_i.x(), ay_i[c] = arm_i.y(), az_i[c] = arm_i.z();
+    ax_j[c] = arm_j.x(), ay_j[c] = arm_j.y(), az_j[c] = arm_j.z();
+    vx[c] = v_rel.x(), vy[c] = v_rel.y(), vz[c] = v_rel.z();
+    sx[c] = spring.x(), sy[c] = spring.y(), sz[c] = spring.z();
+  }
+};
+
+// The law over the first `count` contacts of a batch, as one vectorised loop.
+void contact_forces(const ContactCoefficients& c, double dt_s, ContactBatch& batch, std::size_t count);
 
 }  // namespace fluidbed

@@ -28,30 +28,6 @@ struct ContactStats {
   double max_overlap_m = 0.0;  // deepest particle-particle or particle-wall overlap
 };
 
-// The touching pairs of a block of rows, one array per quantity (see DemSolver::compute_forces).
-struct ContactBatch {
-  std::vector<std::size_t> pair, i, j;
-  std::vector<double> t1, t2, nx, ny, nz, overlap, ax_i, ay_i, az_i, ax_j, ay_j, az_j, vx, vy, vz, sx, sy, sz, fx, fy, fz;
-
-  void resize(std::size_t capacity) {
-    if (pair.size() >= capacity) return;
-    for (auto* v : {&pair, &i, &j}) v->resize(capacity);
-    for (auto* v : {&t1, &t2, &nx, &ny, &nz, &overlap, &ax_i, &ay_i, &az_i, &ax_j, &ay_j, &az_j, &vx, &vy, &vz, &sx, &sy, &sz, &fx,
-                    &fy, &fz}) {
-      v->resize(capacity);
-    }
-  }
-  void store(std::size_t c, const Vec3& normal, double overlap_m, const Vec3& arm_i, const Vec3& arm_j, const Vec3& v_rel,
-             const Vec3& spring) {
-    nx[c] = normal.x(), ny[c] = normal.y(), nz[c] = normal.z();
-    overlap[c] = overlap_m;
-    ax_i[c] = arm_i.x(), ay_i[c] = arm_i.y(), az_i[c] = arm_i.z();
-    ax_j[c] = arm_j.x(), ay_j[c] = arm_j.y(), az_j[c] = arm_j.z();
-    vx[c] = v_rel.x(), vy[c] = v_rel.y(), vz[c] = v_rel.z();
-    sx[c] = spring.x(), sy[c] = spring.y(), sz[c] = spring.z();
-  }
-};
-
 // Everything a DEM step reads that is neither in ParticleState nor in the settings: what a
 // checkpoint must hold for a continued run to repeat the uninterrupted one bit for bit.
 struct DemPersistentState {

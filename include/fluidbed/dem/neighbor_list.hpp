@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "fluidbed/core/cell_bins.hpp"
 #include "fluidbed/dem/particle_state.hpp"
 
 namespace fluidbed {
@@ -40,7 +41,7 @@ class NeighborList {
   double skin_m_ = 0.0;
   std::size_t builds_ = 0;
   // Reused between builds so a rebuild does not allocate.
-  std::vector<int> cell_start_, cell_particles_, particle_cell_;
+  BinnedPoints binned_;
   std::vector<std::vector<int>> per_particle_;
 };
 

@@ -8,6 +8,7 @@
 
 #include "fluidbed/cfd/gas_solver.hpp"
 #include "fluidbed/run/config.hpp"
+#include "fluidbed/dem/deepest_overlap.hpp"
 #include "fluidbed/dem/dem_solver.hpp"
 #include "fluidbed/dem/particle_state.hpp"
 
@@ -28,14 +29,6 @@ inline constexpr double kInputOverlapFraction = 0.1;
 double collision_time_s(const Config& config);
 // A warning when dem.dt > t_c / kMinStepsPerCollision, with the numbers; nullopt otherwise.
 std::optional<std::string> dem_time_step_warning(const Config& config);
-
-struct PairOverlap {
-  std::size_t i = 0, j = 0;  // particle indices
-  double overlap_m = 0.0;    // 2R minus the shaft distance
-};
-// The deepest particle-particle overlap of a state (a cell list, O(N)); nullopt if none touch.
-// Particles with non-finite positions are skipped.
-std::optional<PairOverlap> deepest_pair_overlap(const ParticleState& p, const Spherocylinder& shape, const Vec3& box_m);
 
 // After an outer step: nullopt while the particles are healthy, else what went wrong, which
 // particle, when and the likely cause. Costs one pass over the particles; the scan that names
