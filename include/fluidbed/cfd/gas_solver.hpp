@@ -15,7 +15,7 @@
 #include "fluidbed/core/busy_time.hpp"
 #include "fluidbed/cfd/gas_config.hpp"
 #include "fluidbed/cfd/mac_grid.hpp"
-#include "fluidbed/cfd/stencil.hpp"
+#include "fluidbed/cfd/linear/stencil7.hpp"
 #include "fluidbed/core/vec.hpp"
 
 namespace fluidbed {

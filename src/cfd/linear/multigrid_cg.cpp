@@ -1,4 +1,4 @@
-#include "fluidbed/cfd/stencil.hpp"
+#include "fluidbed/cfd/linear/stencil7.hpp"
 
 #include <omp.h>
 
