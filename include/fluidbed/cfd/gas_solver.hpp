@@ -15,7 +15,10 @@
 #include "fluidbed/core/busy_time.hpp"
 #include "fluidbed/cfd/gas_config.hpp"
 #include "fluidbed/cfd/mac_grid.hpp"
+#include "fluidbed/cfd/linear/bicgstab.hpp"
+#include "fluidbed/cfd/linear/multigrid_cg.hpp"
 #include "fluidbed/cfd/linear/stencil7.hpp"
+#include "fluidbed/cfd/linear/zline_cg.hpp"
 #include "fluidbed/core/vec.hpp"
 
 namespace fluidbed {

@@ -1,9 +1,9 @@
 #pragma once
-// Seven-point linear systems on a box of mx x my x mz unknowns (x fastest) and the two Krylov
-// solvers the gas phase uses on them. A row reads
+// Seven-point linear systems on a box of mx x my x mz unknowns (x fastest). A row reads
 //     ap x_P - aw x_W - ae x_E - as x_S - an x_N - ab x_B - at x_T = b
-// where a coefficient pointing outside the box must be zero. All work arrays are sized once, so a
-// solve allocates nothing.
+// where a coefficient pointing outside the box must be zero. The solvers for it live next to this
+// header (zline_cg, multigrid_cg, bicgstab); all their work arrays are sized once, so a solve
+// allocates nothing.
 #include <cstddef>
 #include <vector>
 
@@ -17,6 +17,15 @@ struct Stencil7 {
   std::size_t size() const { return ap.size(); }
   std::size_t index(int i, int j, int k) const {
     return static_cast<std::size_t>(i) + static_cast<std::size_t>(mx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(my) * k);
+  }
+  void set_row(std::size_t r, double ap_, double aw_, double ae_, double as_, double an_, double ab_, double at_) {
+    ap[r] = ap_;
+    aw[r] = aw_;
+    ae[r] = ae_;
+    as[r] = as_;
+    an[r] = an_;
+    ab[r] = ab_;
+    at[r] = at_;
   }
   // y = A x on the rows of one x-line (j,k). Not parallel itself: callers split the lines.
   void apply_line(const double* x, double* y, int j, int k) const;
@@ -33,6 +42,20 @@ struct Stencil7 {
   void gauss_seidel_color(const double* b, double* x, int color) const;
 
  private:
+  // The seven coefficient arrays from row r on.
+  struct Rows {
+    const double *ap, *aw, *ae, *as, *an, *ab, *at;
+  };
+  Rows rows(std::size_t r) const {
+    return {ap.data() + r, aw.data() + r, ae.data() + r, as.data() + r, an.data() + r, ab.data() + r, at.data() + r};
+  }
+  // The x-lines south, north, below and above line (j,k) of a field whose line (j,k) starts at
+  // xc; a missing one (at the box edge) reads zeros_.
+  struct Neighbours {
+    const double *s, *n, *b, *t;
+  };
+  Neighbours neighbour_lines(const double* xc, int j, int k) const;
+
   std::vector<double> zeros_;  // stands in for the missing neighbour line at the box edges
   std::vector<unsigned char> red_;  // 1 where (i+j+k) % 2 == 0
 };
@@ -41,58 +64,6 @@ struct SolveStats {
   int iterations = 0;
   double residual = 0.0;  // ||b - A x||_2 / ||b||_2 at exit
   bool converged = false;
-};
-
-// Conjugate gradients for a symmetric positive definite Stencil7, preconditioned by the exact
-// solution of the tridiagonal system along every z-line (z-line block Jacobi). The gas pressure
-// problem is strongly anisotropic in its coupling range (a tall column, Dirichlet only at the
-// top): the z-lines carry the long-range part, which plain Jacobi would need O(nz) iterations for.
-class ZLineCg {
- public:
-  void factorize(const Stencil7& a);  // once per matrix; solves reuse it
-  SolveStats solve(const Stencil7& a, std::vector<double>& x, double tolerance, int max_iterations);
-
- private:
-  void precondition_slab(const Stencil7& a, int j, const double* r, double* z) const;
-  std::vector<double> cp_, inv_, r_, z_, p_, q_, partial_;
-};
-
-// Conjugate gradients preconditioned by one geometric multigrid V-cycle: cells aggregated 2x2x2
-// (any size: an odd last cell stays alone) down to a single cell, Galerkin coarse operators
-// (P^T A P with piecewise-constant P, so variable coefficients are inherited exactly and every
-// level stays SPD), symmetric red-black Gauss-Seidel smoothing (red-black before, black-red after),
-// which keeps the preconditioner symmetric as CG needs. Iteration counts are nearly independent of
-// the grid size, unlike any single-level preconditioner.
-class MultigridCg {
- public:
-  void factorize(const Stencil7& a);
-  SolveStats solve(const Stencil7& a, std::vector<double>& x, double tolerance, int max_iterations);
-  int levels() const { return static_cast<int>(levels_.size()) + 1; }
-
- private:
-  struct Level {
-    Stencil7 a;
-    std::vector<double> x, b, r;
-  };
-  void vcycle(const Stencil7& fine, const double* b, double* x, std::vector<double>& r_fine, std::size_t level);
-  // Over-correction of the piecewise-constant coarse correction, which on its own undershoots
-  // smooth errors (it halves the iteration count; CG keeps any remaining misfit harmless).
-  double coarse_scale_ = 1.7;
- public:
-  void set_coarse_scale(double s) { coarse_scale_ = s; }
-
- private:
-  std::vector<Level> levels_;  // coarse levels; the fine level is the caller's matrix
-  std::vector<double> r_, z_, p_, q_, rl_;
-};
-
-// BiCGSTAB with point-Jacobi preconditioning, for the (non-symmetric, upwinded) momentum systems.
-class JacobiBicgstab {
- public:
-  SolveStats solve(const Stencil7& a, std::vector<double>& x, double tolerance, int max_iterations);
-
- private:
-  std::vector<double> r_, r0_, p_, v_, s_, t_, ph_, sh_, dinv_, partial_;
 };
 
 }  // namespace fluidbed

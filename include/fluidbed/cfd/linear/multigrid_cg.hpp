@@ -1,0 +1,35 @@
+#pragma once
+#include <cstddef>
+#include <vector>
+
+#include "fluidbed/cfd/linear/stencil7.hpp"
+
+namespace fluidbed {
+
+// Conjugate gradients preconditioned by one geometric multigrid V-cycle: cells aggregated 2x2x2
+// (any size: an odd last cell stays alone) down to a single cell, Galerkin coarse operators
+// (P^T A P with piecewise-constant P, so variable coefficients are inherited exactly and every
+// level stays SPD), symmetric red-black Gauss-Seidel smoothing (red-black before, black-red after),
+// which keeps the preconditioner symmetric as CG needs. Iteration counts are nearly independent of
+// the grid size, unlike any single-level preconditioner.
+class MultigridCg {
+ public:
+  void factorize(const Stencil7& a);
+  SolveStats solve(const Stencil7& a, std::vector<double>& x, double tolerance, int max_iterations);
+  int levels() const { return static_cast<int>(levels_.size()) + 1; }
+  void set_coarse_scale(double s) { coarse_scale_ = s; }
+
+ private:
+  struct Level {
+    Stencil7 a;
+    std::vector<double> x, b, r;
+  };
+  void vcycle(const Stencil7& fine, const double* b, double* x, std::vector<double>& r_fine, std::size_t level);
+  // Over-correction of the piecewise-constant coarse correction, which on its own undershoots
+  // smooth errors (it halves the iteration count; CG keeps any remaining misfit harmless).
+  double coarse_scale_ = 1.7;
+  std::vector<Level> levels_;  // coarse levels; the fine level is the caller's matrix
+  std::vector<double> r_, z_, p_, q_, rl_;
+};
+
+}  // namespace fluidbed
