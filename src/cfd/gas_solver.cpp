@@ -1,6 +1,7 @@
 #include "fluidbed/cfd/gas_solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -8,23 +9,30 @@ namespace fluidbed {
 
 namespace {
 
-// Faces of component c span n + e_c in each direction.
-struct FaceDims {
-  int m[3];
-  std::size_t stride[3];
-  FaceDims(const MacGrid& g, int c) {
-    m[0] = g.nx + (c == 0 ? 1 : 0);
-    m[1] = g.ny + (c == 1 ? 1 : 0);
-    m[2] = g.nz + (c == 2 ? 1 : 0);
-    stride[0] = 1;
-    stride[1] = static_cast<std::size_t>(m[0]);
-    stride[2] = static_cast<std::size_t>(m[0]) * static_cast<std::size_t>(m[1]);
+using FaceLayouts = std::array<FaceLayout, 3>;
+FaceLayouts face_layouts(const MacGrid& g) { return {g.faces(0), g.faces(1), g.faces(2)}; }
+
+// The six faces of cell (i,j,k): along axis c it lies between lo[c] and hi[c].
+struct CellFaces {
+  std::size_t lo[3], hi[3];
+  CellFaces(const FaceLayouts& f, int i, int j, int k) {
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = f[c].index(i, j, k);
+      hi[c] = lo[c] + f[c].stride[c];
+    }
   }
-  std::size_t index(int i, int j, int k) const {
-    return static_cast<std::size_t>(i) + stride[1] * static_cast<std::size_t>(j) + stride[2] * static_cast<std::size_t>(k);
-  }
-  std::size_t count() const { return stride[2] * static_cast<std::size_t>(m[2]); }
 };
+
+// The discrete divergence over one cell of a face field, face(c, F) on face F normal to c:
+// the sum over x, y, z (in that order) of (high face - low face) / h. Every divergence of the
+// solver (of v for the stress, of eps HbyA for the pressure equation, of eps v for the mass
+// balance) is this one, so the continuity that the pressure equation enforces is the one the
+// diagnostics measure.
+template <class Face>
+inline double divergence(const CellFaces& f, const double (&ih)[3], Face face) {
+  return (face(0, f.hi[0]) - face(0, f.lo[0])) * ih[0] + (face(1, f.hi[1]) - face(1, f.lo[1])) * ih[1] +
+         (face(2, f.hi[2]) - face(2, f.lo[2])) * ih[2];
+}
 
 // Walls (x and y boundary faces) and the inlet carry a prescribed normal velocity; the outlet
 // face (z = Lz) is an unknown like an interior face.
@@ -32,6 +40,46 @@ inline bool fixed_face(const MacGrid& g, int c, const int idx[3]) {
   if (c == 0) return idx[0] == 0 || idx[0] == g.nx;
   if (c == 1) return idx[1] == 0 || idx[1] == g.ny;
   return idx[2] == 0;
+}
+
+// The outlet z = Lz, stated once for every term that reaches it: p = p_out on the top face,
+// which lies half a cell above the last pressure node. A gradient onto that face therefore spans
+// dz/2, and the top cell's link to p_out is twice a link to a node a cell away. The face's
+// velocity is an unknown (not a fixed_face) whose momentum row has no neighbour above: zero
+// gradient for convection and diffusion, the outflow carried at the face's own flux.
+struct Outlet {
+  static constexpr double kGapCells = 0.5;               // last pressure node to the face
+  static constexpr double kLinkScale = 1.0 / kGapCells;  // 2, exact
+  double p_pa;
+
+  explicit Outlet(const GasConfig& config) : p_pa(config.outlet_pressure_pa) {}
+  static bool is_face(const MacGrid& g, int c, const int idx[3]) { return c == 2 && idx[2] == g.nz; }
+  static double gap_m(double dz_m) { return kGapCells * dz_m; }
+  // The top cell's pressure link, from the link it would have to a node a whole cell away.
+  static double link(double whole_cell_link) { return kLinkScale * whole_cell_link; }
+  // grad p on the outlet face from the pressure of the cell below it, given 1/dz.
+  double gradient(double p_below_pa, double inv_dz) const { return (p_pa - p_below_pa) * kLinkScale * inv_dz; }
+  // p at height_m above the last pressure node: linear up to p_out on the face, p_out beyond.
+  double interpolate(double p_below_pa, double height_m, double dz_m) const {
+    const double t = std::min(height_m / gap_m(dz_m), 1.0);
+    return (1.0 - t) * p_below_pa + t * p_pa;
+  }
+};
+
+// out = value(i, j, k) on every cell, OpenMP-parallel over the z-layers.
+template <class Value>
+void fill_cells(const MacGrid& g, CellVectorField& out, Value value) {
+  if (out.size() != g.cell_count()) out.resize(g.cell_count());
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t c = g.cell(i, j, k);
+        const Vec3 v = value(i, j, k);
+        out.x[c] = v.x();
+        out.y[c] = v.y();
+        out.z[c] = v.z();
+      }
 }
 
 void check_size(const std::vector<double>& v, std::size_t n, const char* what) {
@@ -58,7 +106,7 @@ GasSolver::GasSolver(const GasConfig& config, const Vec3& box_m, const Vec3& gra
   beta_vp_.resize(n);
   source_.resize(n);
   for (int c = 0; c < 3; ++c) {
-    const FaceDims f(grid_, c);
+    const FaceLayout f = grid_.faces(c);
     vel(c).assign(f.count(), 0.0);
     for (auto* a : {&vel_old_[c], &eps_face_[c], &eps_face_old_[c], &rhs0_[c], &hbya_[c], &dcoef_[c], &work_[c]}) {
       a->assign(f.count(), 0.0);
@@ -192,7 +240,7 @@ void GasSolver::prepare_faces(bool steady) {
   const MacGrid& g = grid_;
   const int n[3] = {g.nx, g.ny, g.nz};
   for (int c = 0; c < 3; ++c) {
-    const FaceDims f(g, c);
+    const FaceLayout f = g.faces(c);
     std::vector<double>& ef = eps_face_[c];
     std::vector<double>& efo = eps_face_old_[c];
     const std::vector<double>& eo = steady ? eps_ : eps_old_;
@@ -236,10 +284,9 @@ void GasSolver::assemble_momentum(double dt, bool steady, double alpha) {
   const MacGrid& g = grid_;
   const double rho = config_.density_kg_m3, mu = config_.viscosity_pa_s;
   const double h[3] = {g.dx_m, g.dy_m, g.dz_m};
-  const int n[3] = {g.nx, g.ny, g.nz};
   const bool no_slip = config_.side_walls == SideWalls::no_slip;
   const double inv_dt = steady ? 0.0 : 1.0 / dt;
-  const FaceDims fd[3] = {FaceDims(g, 0), FaceDims(g, 1), FaceDims(g, 2)};
+  const FaceLayouts fd = face_layouts(g);
   for (int c = 0; c < 3; ++c) {
     const std::vector<double>& uc = vel(c);
     std::vector<double>& uo = vel_old_[c];
@@ -254,22 +301,20 @@ void GasSolver::assemble_momentum(double dt, bool steady, double alpha) {
   }
   // div v at the cell centres, for the -(2/3) mu div v I part of tau_f.
   {
-    const double ihx = 1.0 / g.dx_m, ihy = 1.0 / g.dy_m, ihz = 1.0 / g.dz_m;
+    const double ih[3] = {1.0 / g.dx_m, 1.0 / g.dy_m, 1.0 / g.dz_m};
+    const double* v[3] = {u_.data(), v_.data(), w_.data()};
+    auto velocity = [&](int axis, std::size_t F) { return v[axis][F]; };
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < g.nz; ++k)
       for (int j = 0; j < g.ny; ++j)
-        for (int i = 0; i < g.nx; ++i) {
-          div_[g.cell(i, j, k)] = (u_[g.xface(i + 1, j, k)] - u_[g.xface(i, j, k)]) * ihx +
-                                  (v_[g.yface(i, j + 1, k)] - v_[g.yface(i, j, k)]) * ihy +
-                                  (w_[g.zface(i, j, k + 1)] - w_[g.zface(i, j, k)]) * ihz;
-        }
+        for (int i = 0; i < g.nx; ++i) div_[g.cell(i, j, k)] = divergence(CellFaces(fd, i, j, k), ih, velocity);
   }
   const double* cell_bvp[3] = {beta_vp_.x.data(), beta_vp_.y.data(), beta_vp_.z.data()};
   const double* cell_src[3] = {source_.x.data(), source_.y.data(), source_.z.data()};
 
   for (int c = 0; c < 3; ++c) {
     Stencil7& A = mom_[c];
-    const FaceDims& f = fd[c];
+    const FaceLayout& f = fd[c];
     const std::vector<double>& uc = vel_old_[c];
     const std::vector<double>& ef = eps_face_[c];
     const std::vector<double>& efo = eps_face_old_[c];
@@ -292,7 +337,7 @@ void GasSolver::assemble_momentum(double dt, bool steady, double alpha) {
           }
           int lo[3] = {i, j, k};
           lo[c] -= 1;
-          const bool has_high = idx[c] < n[c];  // false only on the outlet face
+          const bool has_high = !Outlet::is_face(g, c, idx);  // a cell above, not the outlet
           const std::size_t cl = g.cell(lo[0], lo[1], lo[2]);
           const std::size_t ch = has_high ? g.cell(i, j, k) : cl;
           double sum_nb = 0.0, boundary = 0.0;
@@ -326,7 +371,7 @@ void GasSolver::assemble_momentum(double dt, bool steady, double alpha) {
             } else {
               // Control-volume faces on the cell edges: mean flux of component d over the cells
               // on either side of the face.
-              const FaceDims& fdd = fd[d];
+              const FaceLayout& fdd = fd[d];
               const double* phid = work_[d].data();
               const std::size_t dl = fdd.index(lo[0], lo[1], lo[2]);
               const std::size_t dh = has_high ? fdd.index(i, j, k) : dl;
@@ -359,7 +404,7 @@ void GasSolver::assemble_momentum(double dt, bool steady, double alpha) {
             } else if (d < 2) {
               if (no_slip) boundary += 2.0 * ef[F] * mu * ih2;
             }
-            // Top (outlet): zero gradient, nothing to add.
+            // Top (the Outlet face): zero gradient, nothing to add.
           }
           const double beta = 0.5 * (beta_total_[cl] + beta_total_[ch]);
           double ap = sum_nb + boundary + beta + rho * efo[F] * inv_dt;
@@ -381,20 +426,19 @@ double GasSolver::face_gradient(int c, int i, int j, int k, const std::vector<do
   const MacGrid& g = grid_;
   const int idx[3] = {i, j, k};
   if (fixed_face(g, c, idx)) return 0.0;
-  const int n[3] = {g.nx, g.ny, g.nz};
   const double h[3] = {g.dx_m, g.dy_m, g.dz_m};
   int lo[3] = {i, j, k};
   lo[c] -= 1;
   const double pl = p[g.cell(lo[0], lo[1], lo[2])];
-  if (idx[c] < n[c]) return (p[g.cell(i, j, k)] - pl) / h[c];
-  return (config_.outlet_pressure_pa - pl) / (0.5 * h[c]);  // outlet face, p fixed at z = Lz
+  if (Outlet::is_face(g, c, idx)) return (Outlet(config_).p_pa - pl) / Outlet::gap_m(h[c]);
+  return (p[g.cell(i, j, k)] - pl) / h[c];
 }
 
 // Face pressure gradients of component c, into grad (fixed faces: 0). Written per component so
 // the inner loops are branch-free.
 void GasSolver::face_gradients(int c, const std::vector<double>& p, std::vector<double>& grad) const {
   const MacGrid& g = grid_;
-  const FaceDims f(g, c);
+  const FaceLayout f = g.faces(c);
   const double* ps = p.data();
   double* gr = grad.data();
   if (c == 0) {
@@ -424,12 +468,13 @@ void GasSolver::face_gradients(int c, const std::vector<double>& p, std::vector<
     const double ih = 1.0 / g.dz_m;
     const std::size_t layer = static_cast<std::size_t>(g.nx) * g.ny;
     const std::size_t nf = f.count();
+    const Outlet outlet(config_);
 #pragma omp parallel for schedule(static)
     for (std::size_t F = 0; F < nf; ++F) {
       if (F < layer) {
         gr[F] = 0.0;  // inlet
       } else if (F >= layer * static_cast<std::size_t>(g.nz)) {
-        gr[F] = (config_.outlet_pressure_pa - ps[F - layer]) * 2.0 * ih;  // outlet, half a cell
+        gr[F] = outlet.gradient(ps[F - layer], ih);
       } else {
         gr[F] = (ps[F] - ps[F - layer]) * ih;  // z-face index = index of the cell above
       }
@@ -479,34 +524,25 @@ void GasSolver::compute_hbya(int c) {
 // eps_face * (eps_face / a_P) / h^2, zero through walls and inlet, Dirichlet at the outlet.
 void GasSolver::assemble_pressure_matrix() {
   const MacGrid& g = grid_;
-  const double ihx2 = 1.0 / (g.dx_m * g.dx_m), ihy2 = 1.0 / (g.dy_m * g.dy_m), ihz2 = 1.0 / (g.dz_m * g.dz_m);
-  const FaceDims fx(g, 0), fy(g, 1), fz(g, 2);
+  const double ih2[3] = {1.0 / (g.dx_m * g.dx_m), 1.0 / (g.dy_m * g.dy_m), 1.0 / (g.dz_m * g.dz_m)};
+  const FaceLayouts f = face_layouts(g);
   Stencil7& P = pres_;
+  auto link = [&](int axis, std::size_t F) { return eps_face_[axis][F] * dcoef_[axis][F] * ih2[axis]; };
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
-        const std::size_t c = g.cell(i, j, k);
-        const std::size_t xl = fx.index(i, j, k), yl = fy.index(i, j, k), zl = fz.index(i, j, k);
-        const std::size_t xh = xl + 1, yh = yl + fy.stride[1], zh = zl + fz.stride[2];
-        const double aw = eps_face_[0][xl] * dcoef_[0][xl] * ihx2;
-        const double ae = eps_face_[0][xh] * dcoef_[0][xh] * ihx2;
-        const double as = eps_face_[1][yl] * dcoef_[1][yl] * ihy2;
-        const double an = eps_face_[1][yh] * dcoef_[1][yh] * ihy2;
-        const double ab = eps_face_[2][zl] * dcoef_[2][zl] * ihz2;
-        double at = eps_face_[2][zh] * dcoef_[2][zh] * ihz2;
+        const CellFaces cf(f, i, j, k);
+        const double aw = link(0, cf.lo[0]), ae = link(0, cf.hi[0]);
+        const double as = link(1, cf.lo[1]), an = link(1, cf.hi[1]);
+        const double ab = link(2, cf.lo[2]);
+        double at = link(2, cf.hi[2]);
         double out = 0.0;
-        if (k + 1 == g.nz) {
-          out = 2.0 * at;  // half a cell to the outlet face
+        if (k + 1 == g.nz) {  // linked to p_out, not to a cell above
+          out = Outlet::link(at);
           at = 0.0;
         }
-        P.aw[c] = aw;
-        P.ae[c] = ae;
-        P.as[c] = as;
-        P.an[c] = an;
-        P.ab[c] = ab;
-        P.at[c] = at;
-        P.ap[c] = aw + ae + as + an + ab + at + out;
+        P.set_row(g.cell(i, j, k), aw + ae + as + an + ab + at + out, aw, ae, as, an, ab, at);
       }
   if (config_.pressure_preconditioner == PressurePreconditioner::multigrid) {
     pressure_mg_.factorize(P);
@@ -517,24 +553,29 @@ void GasSolver::assemble_pressure_matrix() {
 
 void GasSolver::assemble_pressure_rhs(double dt, bool steady) {
   const MacGrid& g = grid_;
-  const double ihx = 1.0 / g.dx_m, ihy = 1.0 / g.dy_m, ihz = 1.0 / g.dz_m;
+  const double ih[3] = {1.0 / g.dx_m, 1.0 / g.dy_m, 1.0 / g.dz_m};
   const double inv_dt = steady ? 0.0 : 1.0 / dt;
-  const double p_out = config_.outlet_pressure_pa;
-  const FaceDims fx(g, 0), fy(g, 1), fz(g, 2);
+  const Outlet outlet(config_);
+  const FaceLayouts f = face_layouts(g);
   Stencil7& P = pres_;
-  const double *ex = eps_face_[0].data(), *ey = eps_face_[1].data(), *ez = eps_face_[2].data();
-  const double *hx = hbya_[0].data(), *hy = hbya_[1].data(), *hz = hbya_[2].data();
+  const double* e[3] = {eps_face_[0].data(), eps_face_[1].data(), eps_face_[2].data()};
+  const double* hb[3] = {hbya_[0].data(), hbya_[1].data(), hbya_[2].data()};
+  const double* dcz = dcoef_[2].data();
+  auto flux = [&](int axis, std::size_t F) { return e[axis][F] * hb[axis][F]; };  // eps_f HbyA
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
         const std::size_t c = g.cell(i, j, k);
-        const std::size_t xl = fx.index(i, j, k), yl = fy.index(i, j, k), zl = fz.index(i, j, k);
-        const std::size_t xh = xl + 1, yh = yl + fy.stride[1], zh = zl + fz.stride[2];
-        const double div = (ex[xh] * hx[xh] - ex[xl] * hx[xl]) * ihx + (ey[yh] * hy[yh] - ey[yl] * hy[yl]) * ihy +
-                           (ez[zh] * hz[zh] - ez[zl] * hz[zl]) * ihz;
+        const CellFaces cf(f, i, j, k);
+        const double div = divergence(cf, ih, flux);
         double b = -(div + (eps_[c] - eps_old_[c]) * inv_dt);
-        if (k + 1 == g.nz) b += 2.0 * ez[zh] * dcoef_[2][zh] * ihz * ihz * p_out;
+        if (k + 1 == g.nz) {
+          // The known part of the link to p_out. It is formed with 1/dz twice, the matrix's with
+          // 1/dz^2: the two differ in the last bit, kept as they were.
+          const std::size_t top = cf.hi[2];
+          b += Outlet::link(e[2][top] * dcz[top] * ih[2] * ih[2]) * outlet.p_pa;
+        }
         P.b[c] = b;
       }
 }
@@ -569,22 +610,21 @@ void GasSolver::correct_velocities(const std::vector<double>& p) {
 
 void GasSolver::finish_diagnostics(double dt, bool steady, GasStepDiagnostics& d) const {
   const MacGrid& g = grid_;
-  const double ihx = 1.0 / g.dx_m, ihy = 1.0 / g.dy_m, ihz = 1.0 / g.dz_m;
+  const double ih[3] = {1.0 / g.dx_m, 1.0 / g.dy_m, 1.0 / g.dz_m};
   const double inv_dt = steady ? 0.0 : 1.0 / dt;
   const double vol = g.cell_volume_m3();
-  const FaceDims fx(g, 0), fy(g, 1), fz(g, 2);
+  const FaceLayouts f = face_layouts(g);
+  const double* e[3] = {eps_face_[0].data(), eps_face_[1].data(), eps_face_[2].data()};
+  const double* v[3] = {u_.data(), v_.data(), w_.data()};
+  auto flux = [&](int axis, std::size_t F) { return e[axis][F] * v[axis][F]; };  // eps_f v
   double worst = 0.0, total = 0.0, deps_sum = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst) reduction(+ : total, deps_sum)
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
         const std::size_t c = g.cell(i, j, k);
-        const std::size_t xl = fx.index(i, j, k), yl = fy.index(i, j, k), zl = fz.index(i, j, k);
-        const std::size_t xh = xl + 1, yh = yl + fy.stride[1], zh = zl + fz.stride[2];
         const double deps = (eps_[c] - eps_old_[c]) * inv_dt;
-        const double r = vol * ((eps_face_[0][xh] * u_[xh] - eps_face_[0][xl] * u_[xl]) * ihx +
-                                (eps_face_[1][yh] * v_[yh] - eps_face_[1][yl] * v_[yl]) * ihy +
-                                (eps_face_[2][zh] * w_[zh] - eps_face_[2][zl] * w_[zl]) * ihz + deps);
+        const double r = vol * (divergence(CellFaces(f, i, j, k), ih, flux) + deps);
         worst = std::max(worst, std::abs(r));
         total += r;
         deps_sum += vol * std::abs(deps);
@@ -690,53 +730,34 @@ Vec3 GasSolver::cell_velocity(int i, int j, int k) const {
 }
 
 void GasSolver::cell_velocity(CellVectorField& out) const {
-  const MacGrid& g = grid_;
-  if (out.size() != g.cell_count()) out.resize(g.cell_count());
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        const std::size_t c = g.cell(i, j, k);
-        const Vec3 v = cell_velocity(i, j, k);
-        out.x[c] = v.x();
-        out.y[c] = v.y();
-        out.z[c] = v.z();
-      }
+  fill_cells(grid_, out, [&](int i, int j, int k) { return cell_velocity(i, j, k); });
 }
 
 void GasSolver::pressure_gradient(CellVectorField& out) const {
   const MacGrid& g = grid_;
-  if (out.size() != g.cell_count()) out.resize(g.cell_count());
-  const int n[3] = {g.nx, g.ny, g.nz};
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        const int idx[3] = {i, j, k};
-        double gr[3];
-        for (int c = 0; c < 3; ++c) {
-          int hi[3] = {i, j, k};
-          hi[c] += 1;
-          // A face carries a gradient unless it is a wall or the inlet; the outlet face does.
-          const bool lo_ok = idx[c] > 0;
-          const bool hi_ok = idx[c] + 1 < n[c] || c == 2;
-          double s = 0.0;
-          int m = 0;
-          if (lo_ok) {
-            s += face_gradient(c, i, j, k, p_);
-            ++m;
-          }
-          if (hi_ok) {
-            s += face_gradient(c, hi[0], hi[1], hi[2], p_);
-            ++m;
-          }
-          gr[c] = m > 0 ? s / m : 0.0;
-        }
-        const std::size_t c = g.cell(i, j, k);
-        out.x[c] = gr[0];
-        out.y[c] = gr[1];
-        out.z[c] = gr[2];
+  fill_cells(g, out, [&](int i, int j, int k) {
+    const int idx[3] = {i, j, k};
+    double gr[3];
+    for (int c = 0; c < 3; ++c) {
+      int hi[3] = {i, j, k};
+      hi[c] += 1;
+      // A face carries a gradient unless it is a wall or the inlet (the outlet face does).
+      const bool lo_ok = !fixed_face(g, c, idx);
+      const bool hi_ok = !fixed_face(g, c, hi);
+      double s = 0.0;
+      int m = 0;
+      if (lo_ok) {
+        s += face_gradient(c, i, j, k, p_);
+        ++m;
       }
+      if (hi_ok) {
+        s += face_gradient(c, hi[0], hi[1], hi[2], p_);
+        ++m;
+      }
+      gr[c] = m > 0 ? s / m : 0.0;
+    }
+    return Vec3(gr[0], gr[1], gr[2]);
+  });
 }
 
 double GasSolver::mean_pressure_at(double z) const {
@@ -747,12 +768,8 @@ double GasSolver::mean_pressure_at(double z) const {
       for (int i = 0; i < g.nx; ++i) s += p_[g.cell(i, j, k)];
     return s / (static_cast<double>(g.nx) * g.ny);
   };
-  const double zc_top = g.lz_m - 0.5 * g.dz_m;
-  if (z >= zc_top) {
-    // Between the last centre and the outlet, where p is fixed.
-    const double t = std::min((z - zc_top) / (0.5 * g.dz_m), 1.0);
-    return (1.0 - t) * layer(g.nz - 1) + t * config_.outlet_pressure_pa;
-  }
+  const double zc_top = g.lz_m - Outlet::gap_m(g.dz_m);
+  if (z >= zc_top) return Outlet(config_).interpolate(layer(g.nz - 1), z - zc_top, g.dz_m);
   if (g.nz == 1) return layer(0);
   // Below the lowest centre (down to the inlet at z = 0) the two lowest layers are extrapolated
   // linearly: a tap at the distributor then sees the weight of the particles in the lowest

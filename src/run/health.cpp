@@ -102,15 +102,14 @@ CellReport worst_cfl_cell(const GasSolver& gas, double dt_s) {
   CellReport r;
   r.value = -1.0;
   const double h[3] = {g.dx_m, g.dy_m, g.dz_m};
-  const std::vector<double>* faces[3] = {&gas.velocity_x_faces(), &gas.velocity_y_faces(), &gas.velocity_z_faces()};
+  const std::vector<double>* velocity[3] = {&gas.velocity_x_faces(), &gas.velocity_y_faces(), &gas.velocity_z_faces()};
   for (int c = 0; c < 3; ++c) {
-    const int m[3] = {g.nx + (c == 0), g.ny + (c == 1), g.nz + (c == 2)};
-    const std::vector<double>& v = *faces[c];
-    for (int k = 0; k < m[2]; ++k)
-      for (int j = 0; j < m[1]; ++j)
-        for (int i = 0; i < m[0]; ++i) {
-          const std::size_t f = static_cast<std::size_t>(i) +
-                                static_cast<std::size_t>(m[0]) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(m[1]) * k);
+    const FaceLayout faces = g.faces(c);
+    const std::vector<double>& v = *velocity[c];
+    for (int k = 0; k < faces.m[2]; ++k)
+      for (int j = 0; j < faces.m[1]; ++j)
+        for (int i = 0; i < faces.m[0]; ++i) {
+          const std::size_t f = faces.index(i, j, k);
           const double cfl = std::isfinite(v[f]) ? std::abs(v[f]) * dt_s / h[c] : std::numeric_limits<double>::infinity();
           if (cfl > r.value) {
             // The face's cell, or the last one for the high boundary face.
