@@ -26,13 +26,13 @@ std::string ProgressReporter::format_duration(double seconds) {
   return os.str();
 }
 
-void ProgressReporter::update(double time_s, std::int64_t step, const std::string& extra) {
+bool ProgressReporter::due(std::int64_t step) {
   if (first_step_ < 0) first_step_ = step;
-  if (++calls_ % 16 != 0) return;
+  if (++calls_ % 16 != 0) return false;
   const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - last_print_).count() < interval_s_) return;
+  if (std::chrono::duration<double>(now - last_print_).count() < interval_s_) return false;
   last_print_ = now;
-  print(time_s, step, extra, false);
+  return true;
 }
 
 void ProgressReporter::finish(double time_s, std::int64_t step, const std::string& extra) {

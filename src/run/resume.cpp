@@ -1,6 +1,12 @@
 #include "fluidbed/run/resume.hpp"
 
+#include <omp.h>
+
+#include <ostream>
+#include <sstream>
+
 #include "fluidbed/run/config_reader.hpp"
+#include "fluidbed/run/run_error.hpp"
 
 namespace fluidbed {
 
@@ -75,6 +81,31 @@ void check_resume_config(const nlohmann::json& config, const std::string& checkp
   throw ConfigError("config: " + key + ": " + (a ? a->dump() : std::string("(absent)")) + " here, but " +
                     (b ? b->dump() : std::string("(absent)")) + " in the checkpoint " + checkpoint_file +
                     "; a resumed run must use the same config, except time.end and output");
+}
+
+Checkpoint open_checkpoint(const Config& config, const std::filesystem::path& file, std::int64_t last_step,
+                           std::ostream* log) {
+  Checkpoint c;
+  try {
+    c = read_checkpoint(file);
+  } catch (const std::runtime_error& e) {
+    throw RunError(std::string("cannot resume: ") + e.what());
+  }
+  check_resume_config(config.source, c.config_json, file.string());
+  if (c.step > last_step) {
+    std::ostringstream os;
+    os << "cannot resume: " << file.string() << " is at t = " << c.time_s << " s, past time.end = " << config.end_time_s
+       << " s (give a later --end)";
+    throw RunError(os.str());
+  }
+  if (log) {
+    *log << "resuming from " << file.string() << " at t = " << c.time_s << " s (step " << c.step << ")\n";
+    if (c.threads != omp_get_max_threads()) {
+      *log << "note: the checkpoint was written with " << c.threads << " thread(s), this run uses "
+           << omp_get_max_threads() << ": the continuation is not bit-identical to the uninterrupted run\n";
+    }
+  }
+  return c;
 }
 
 }  // namespace fluidbed

@@ -59,6 +59,7 @@ class DemSolver {
 
   // Held constant over the DEM steps (hydrodynamic forces of the coupling); zero by default.
   std::vector<Vec3>& external_force() { return external_force_; }
+  const std::vector<Vec3>& external_force() const { return external_force_; }
 
   const DemSettings& settings() const { return settings_; }
   const ContactLaw& law() const { return law_; }

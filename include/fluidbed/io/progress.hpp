@@ -12,7 +12,13 @@ class ProgressReporter {
  public:
   ProgressReporter(std::ostream& out, std::string label, double end_time_s, double interval_s, bool terminal);
   // Cheap when nothing is due: only reads the clock every few calls.
-  void update(double time_s, std::int64_t step, const std::string& extra = "");
+  void update(double time_s, std::int64_t step, const std::string& extra = "") {
+    if (due(step)) show(time_s, step, extra);
+  }
+  // The same in two parts, for callers whose extra text costs something to build: whether a line
+  // is due now, and the line.
+  bool due(std::int64_t step);
+  void show(double time_s, std::int64_t step, const std::string& extra) { print(time_s, step, extra, false); }
   void finish(double time_s, std::int64_t step, const std::string& extra = "");
 
   static bool stdout_is_terminal();

@@ -1,5 +1,6 @@
 #pragma once
-// A run from its config to its output folder: prepare the initial state, then the time loop.
+// A run from its config to its output folder: the initial state (or a checkpoint), then the time
+// loop (time_loop.hpp) over the coupled step (coupled_step.hpp), with its output (run_output.hpp).
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -11,32 +12,12 @@
 #include "fluidbed/record/bed_metrics.hpp"
 #include "fluidbed/cfd/gas_solver.hpp"
 #include "fluidbed/run/config.hpp"
+#include "fluidbed/run/initial_state.hpp"
+#include "fluidbed/run/run_error.hpp"
 #include "fluidbed/dem/dem_solver.hpp"
 #include "fluidbed/dem/particle_state.hpp"
 
 namespace fluidbed {
-
-// A problem of the run itself (not of the config): did not settle, bad initial state, I/O.
-class RunError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// The run stopped because it blew up numerically; blowup.h5 in the run folder holds the state.
-class BlowUpError : public RunError {
- public:
-  using RunError::RunError;
-};
-
-// SIGINT/SIGTERM arrived before the time loop began (while settling): nothing to checkpoint.
-class InterruptedError : public RunError {
- public:
-  InterruptedError(const std::string& what, int signal) : RunError(what), signal_(signal) {}
-  int signal() const { return signal_; }
-
- private:
-  int signal_;
-};
 
 struct RunOptions {
   std::optional<std::filesystem::path> output_dir;  // overrides output.dir
@@ -47,13 +28,6 @@ struct RunOptions {
   // SIGINT/SIGTERM write a checkpoint and end the run (RunSummary::interrupted_by) instead of
   // killing it. Off by default: a library caller may have its own handlers.
   bool catch_signals = false;
-};
-
-struct SettleReport {
-  bool performed = false;
-  double time_s = 0.0;  // simulated settling time
-  std::int64_t steps = 0;
-  double wall_time_s = 0.0;
 };
 
 struct RunSummary {
@@ -85,11 +59,6 @@ std::string summary_json(const RunSummary& summary, const Config& config);
 // Peak resident set size of this process in bytes (VmHWM), 0 where the system does not say.
 std::int64_t peak_resident_memory_bytes();
 
-inline constexpr const char* kBlowUpSnapshotName = "blowup.h5";
-
-// Particles of the config's initial state; generated beds are inserted and settled (using dem).
-ParticleState prepare_initial_state(const Config& config, DemSolver& dem, SettleReport& report, std::ostream* log,
-                                    bool terminal);
 RunSummary run_simulation(const Config& config, const RunOptions& options);
 
 }  // namespace fluidbed

@@ -1,0 +1,44 @@
+#pragma once
+// timeseries.csv: one row per output.timeseries_interval. The whole table is kept in memory and
+// rewritten atomically with each snapshot, so the file on disk is always complete; checkpoints
+// carry the rows so far (a resumed run rewrites the file from them). Columns: docs/output.md.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "fluidbed/cfd/gas_solver.hpp"
+
+namespace fluidbed {
+
+struct ParticleSeriesValues {
+  double bed_height_m = 0.0;
+  double kinetic_energy_J = 0.0;  // translational + rotational
+  double max_overlap_m = 0.0;     // deepest contact
+};
+
+struct GasSeriesValues {
+  double inlet_velocity_m_s = 0.0;  // superficial, after the ramp
+  GasStepDiagnostics step;          // of the last CFD step
+  double kinetic_energy_J = 0.0;
+};
+
+struct TimeSeriesRow {
+  double time_s = 0.0;
+  std::optional<ParticleSeriesValues> particles;  // empty columns in gas-only runs
+  std::optional<GasSeriesValues> gas;             // no gas columns in DEM-only runs
+};
+
+class TimeSeries {
+ public:
+  explicit TimeSeries(bool with_gas) : with_gas_(with_gas) {}
+  void add(const TimeSeriesRow& row);
+  void write(const std::filesystem::path& file) const;
+  const std::string& rows() const { return rows_; }
+  void restore(std::string rows) { rows_ = std::move(rows); }
+
+ private:
+  bool with_gas_;
+  std::string rows_;
+};
+
+}  // namespace fluidbed

@@ -1,0 +1,36 @@
+#include "fluidbed/record/time_series.hpp"
+
+#include <sstream>
+
+#include "fluidbed/io/atomic_file.hpp"
+
+namespace fluidbed {
+
+void TimeSeries::add(const TimeSeriesRow& r) {
+  std::ostringstream row;
+  row.precision(9);
+  row << r.time_s;
+  if (r.particles) {
+    row << "," << r.particles->bed_height_m << "," << r.particles->kinetic_energy_J << "," << r.particles->max_overlap_m;
+  } else {
+    row << ",,,";
+  }
+  if (with_gas_ && r.gas) {
+    const GasStepDiagnostics& d = r.gas->step;
+    row << "," << r.gas->inlet_velocity_m_s << "," << d.pressure_drop_pa << "," << d.mass_imbalance_max << ","
+        << d.mass_imbalance_global << "," << d.clamped_cells << "," << d.pressure_iterations << "," << d.cfl << ","
+        << r.gas->kinetic_energy_J;
+  }
+  rows_ += row.str() + "\n";
+}
+
+void TimeSeries::write(const std::filesystem::path& file) const {
+  std::string header = "time_s,bed_height_m,particle_kinetic_energy_J,max_overlap_m";
+  if (with_gas_) {
+    header += ",inlet_velocity_m_s,pressure_drop_pa,mass_imbalance_max,mass_imbalance_global,clamped_cells,pressure_iterations,cfl,"
+              "gas_kinetic_energy_J";
+  }
+  write_text_file_atomically(file, header + "\n" + rows_);
+}
+
+}  // namespace fluidbed
