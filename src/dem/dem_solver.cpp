@@ -241,6 +241,8 @@ void DemSolver::add_wall_forces(ParticleState& p) {
   const int ends = shape.shaft_length_m > 0.0 ? 2 : 1;
   double max_overlap = stats_.max_overlap_m;
   std::size_t contacts = 0;
+  wall_force_z_.resize(n);
+  side_wall_force_z_.resize(n);
 
 #pragma omp parallel for schedule(static) if (n > kParallelMinParticles) reduction(max : max_overlap) reduction(+ : contacts)
   for (std::size_t i = 0; i < n; ++i) {
@@ -250,9 +252,11 @@ void DemSolver::add_wall_forces(ParticleState& p) {
     const Vec3 reach = ((half * u.cwiseAbs()).array() + radius).matrix();
     if ((x - reach).minCoeff() > 0.0 && ((box - x) - reach).minCoeff() > 0.0) {
       for (int slot = 0; slot < kWallSlotsPerParticle; ++slot) wall_spring_[i * kWallSlotsPerParticle + slot].setZero();
+      wall_force_z_[i] = side_wall_force_z_[i] = 0.0;
       continue;
     }
     const Vec3& w = contact_angular_velocity_[i];
+    double force_z = 0.0, side_force_z = 0.0;
     for (int e = 0; e < ends; ++e) {
       const Vec3 end = x + (e == 0 ? -half : half) * u;
       for (int wall = 0; wall < kWalls; ++wall) {
@@ -275,13 +279,24 @@ void DemSolver::add_wall_forces(ParticleState& p) {
         const Vec3 f = contact_force(law, normal, overlap, v_rel, dt, spring);
         p.force[i] += f;
         p.torque[i] += arm.cross(f);
+        force_z += f.z();
+        if (axis < 2) side_force_z += f.z();
         max_overlap = std::max(max_overlap, overlap);
         ++contacts;
       }
     }
+    wall_force_z_[i] = force_z;
+    side_wall_force_z_[i] = side_force_z;
   }
   stats_.wall_contacts = contacts;
   stats_.max_overlap_m = max_overlap;
+  double total = 0.0, side = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    total += wall_force_z_[i];
+    side += side_wall_force_z_[i];
+  }
+  stats_.wall_force_z_N = total;
+  stats_.side_wall_force_z_N = side;
 }
 
 double DemSolver::contact_potential_energy(const ParticleState& p) const {

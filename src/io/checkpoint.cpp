@@ -139,6 +139,8 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
       h5::write_attribute(dg.id(), "particle_contacts", static_cast<std::int64_t>(d.stats.particle_contacts));
       h5::write_attribute(dg.id(), "wall_contacts", static_cast<std::int64_t>(d.stats.wall_contacts));
       h5::write_attribute(dg.id(), "max_overlap", d.stats.max_overlap_m);
+      h5::write_attribute(dg.id(), "wall_force_z", d.stats.wall_force_z_N);
+      h5::write_attribute(dg.id(), "side_wall_force_z", d.stats.side_wall_force_z_N);
       h5::write_int64s(dg.id(), "list_offsets", offsets.data(), {static_cast<hsize_t>(offsets.size())});
       h5::write_int64s(dg.id(), "list_partners", partners.data(), {static_cast<hsize_t>(partners.size())});
       write_vec3s(dg.id(), "list_end_a", d.list_end_a_m);
@@ -226,6 +228,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     d.stats.particle_contacts = static_cast<std::size_t>(read_count(dg.id(), "particle_contacts", file));
     d.stats.wall_contacts = static_cast<std::size_t>(read_count(dg.id(), "wall_contacts", file));
     d.stats.max_overlap_m = h5::read_double_attribute(dg.id(), "max_overlap", file);
+    d.stats.wall_force_z_N = h5::read_double_attribute(dg.id(), "wall_force_z", file);
+    d.stats.side_wall_force_z_N = h5::read_double_attribute(dg.id(), "side_wall_force_z", file);
     const auto offsets = h5::read_int64s(dg.id(), "list_offsets", {n + 1}, file);
     const auto partners = h5::read_int64s(dg.id(), "list_partners", {pairs}, file);
     for (std::size_t i = 0; i < offsets.size(); ++i) {

@@ -21,6 +21,13 @@ void TimeSeries::add(const TimeSeriesRow& r) {
         << d.mass_imbalance_global << "," << d.clamped_cells << "," << d.pressure_iterations << "," << d.cfl << ","
         << r.gas->kinetic_energy_J;
   }
+  // Appended last, so the columns before them keep their places in every kind of run.
+  if (r.particles) {
+    row << "," << r.particles->wall_force_z_N << "," << r.particles->side_wall_force_z_N << ","
+        << r.particles->momentum_z_kg_m_s;
+  } else {
+    row << ",,,";
+  }
   rows_ += row.str() + "\n";
 }
 
@@ -30,6 +37,7 @@ void TimeSeries::write(const std::filesystem::path& file) const {
     header += ",inlet_velocity_m_s,pressure_drop_pa,mass_imbalance_max,mass_imbalance_global,clamped_cells,pressure_iterations,cfl,"
               "gas_kinetic_energy_J";
   }
+  header += ",wall_force_z_N,side_wall_force_z_N,particle_momentum_z_kg_m_s";
   write_text_file_atomically(file, header + "\n" + rows_);
 }
 

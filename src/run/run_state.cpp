@@ -61,10 +61,16 @@ double RunState::gas_kinetic_energy_J() {
 TimeSeriesRow RunState::series_row() {
   TimeSeriesRow row;
   if (has_particles()) {
+    const ContactStats& contacts = dem.contact_stats();
+    double velocity_z_sum = 0.0;
+    for (const Vec3& v : particles.velocity) velocity_z_sum += v.z();
     row.particles = ParticleSeriesValues{bed_height(particles, shape),
                                          translational_kinetic_energy(particles, shape) +
                                              rotational_kinetic_energy(particles, shape),
-                                         dem.contact_stats().max_overlap_m};
+                                         contacts.max_overlap_m,
+                                         contacts.wall_force_z_N,
+                                         contacts.side_wall_force_z_N,
+                                         shape.mass() * velocity_z_sum};
   }
   if (gas) row.gas = GasSeriesValues{gas->inlet_velocity(), last_gas_step, gas_kinetic_energy_J()};
   return row;

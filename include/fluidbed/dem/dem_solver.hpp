@@ -26,6 +26,10 @@ struct ContactStats {
   std::size_t particle_contacts = 0;
   std::size_t wall_contacts = 0;
   double max_overlap_m = 0.0;  // deepest particle-particle or particle-wall overlap
+  // Vertical force of the walls on the particles at the last force evaluation (N), all six walls
+  // and the four side walls (x and y) alone: the share of the bed's weight the walls carry.
+  double wall_force_z_N = 0.0;
+  double side_wall_force_z_N = 0.0;
 };
 
 // Everything a DEM step reads that is neither in ParticleState nor in the settings: what a
@@ -88,6 +92,9 @@ class DemSolver {
   NeighborList neighbors_;
   std::vector<Vec3> pair_spring_;  // tangential spring of each Verlet-list pair (zero: no contact)
   std::vector<Vec3> wall_spring_;  // kWallSlotsPerParticle per particle
+  // Each particle's vertical wall force (all walls, side walls) of the last evaluation, summed in
+  // particle order afterwards so the totals do not depend on the thread count.
+  std::vector<double> wall_force_z_, side_wall_force_z_;
   std::vector<Vec3> external_force_;
   // Pair forces and torques of each OpenMP thread, summed in thread order after the pair loop.
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;

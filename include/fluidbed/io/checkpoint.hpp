@@ -15,7 +15,7 @@
 namespace fluidbed {
 
 inline constexpr const char* kCheckpointFormat = "fluidbed-checkpoint";
-inline constexpr int kCheckpointFormatVersion = 1;
+inline constexpr int kCheckpointFormatVersion = 2;  // 2: wall forces in the DEM state, time series with their columns
 // The run folder's checkpoint, replaced by each newer one.
 inline constexpr const char* kCheckpointFileName = "checkpoint.h5";
 

@@ -14,6 +14,9 @@ struct ParticleSeriesValues {
   double bed_height_m = 0.0;
   double kinetic_energy_J = 0.0;  // translational + rotational
   double max_overlap_m = 0.0;     // deepest contact
+  double wall_force_z_N = 0.0;       // vertical force of all walls on the particles
+  double side_wall_force_z_N = 0.0;  // of the four side walls alone
+  double momentum_z_kg_m_s = 0.0;    // total vertical momentum of the particles
 };
 
 struct GasSeriesValues {
