@@ -5,8 +5,16 @@
 #include <iostream>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <climits>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <limits>
+#include <new>
+#include <sstream>
 #include <iomanip>
 #include <array>
 #include <filesystem>
@@ -20,6 +28,7 @@
 #include "fluidbed/record/xdmf.hpp"
 #include "fluidbed/closures/particle_fluid_force.hpp"
 #include "fluidbed/run/config.hpp"
+#include "fluidbed/run/preflight.hpp"
 #include "fluidbed/core/interrupt.hpp"
 #include "fluidbed/io/checkpoint.hpp"
 #include "fluidbed/io/progress.hpp"
@@ -27,6 +36,111 @@
 #include "fluidbed/version.hpp"
 
 namespace {
+
+// A command line that does not make sense (as opposed to a config or input file that does not):
+// the same exit status as a config error, 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Option values are checked here rather than by CLI11's validators, whose messages print the
+// limits of double in full ("not in range 0.000000 to 1797693134862315708...") and which let
+// NaN through (every comparison with NaN is false). Each check also rewrites the value in
+// canonical form, because CLI11 converts integers with strtoll base 0 ("010" would be 8).
+// CLI11 puts the option's name in front of the message: "--threads: got "0"; must be ...".
+std::string shown(const std::string& s) {
+  return "\"" + (s.size() > 40 ? s.substr(0, 40) + "..." : s) + "\"";
+}
+
+std::optional<long long> parse_whole_number(const std::string& s) {
+  std::size_t i = (!s.empty() && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
+  if (i == s.size()) return std::nullopt;
+  for (std::size_t k = i; k < s.size(); ++k) {
+    if (s[k] < '0' || s[k] > '9') return std::nullopt;
+  }
+  errno = 0;
+  const long long v = std::strtoll(s.c_str(), nullptr, 10);
+  if (errno == ERANGE) return std::nullopt;
+  return v;
+}
+
+std::optional<double> parse_number(const std::string& s) {
+  // strtod skips leading blanks and reads "nan(...)", hex and "infinity": only what it reads in full counts.
+  if (s.empty() || std::isspace(static_cast<unsigned char>(s[0]))) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size()) return std::nullopt;
+  return v;
+}
+
+std::string number_text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// A whole number in [lo, hi]; `problem` may replace the range message (the thread limit).
+CLI::Validator whole_number(long long lo, long long hi,
+                            std::function<std::optional<std::string>(long long)> problem = nullptr) {
+  const std::string range =
+      hi == LLONG_MAX ? ">= " + std::to_string(lo) : "from " + std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [=](std::string& value) -> std::string {
+        const auto v = parse_whole_number(value);
+        if (!v) return "got " + shown(value) + "; must be a whole number " + range;
+        if (problem) {
+          if (auto p = problem(*v)) return *p;
+        } else if (*v < lo || *v > hi) {
+          return "got " + shown(value) + "; must be a whole number " + range;
+        }
+        value = std::to_string(*v);
+        return {};
+      },
+      "");
+}
+
+// A finite number, optionally bounded (inclusive bounds; NaN for none), with a unit for messages.
+CLI::Validator finite_number(double lo, double hi, const std::string& unit, bool lo_open = false) {
+  std::string range;
+  if (!std::isnan(lo) && !std::isnan(hi)) range = " in " + std::string(lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + "]";
+  else if (!std::isnan(lo)) range = (lo_open ? " > " : " >= ") + number_text(lo);
+  else if (!std::isnan(hi)) range = " <= " + number_text(hi);
+  const std::string expected = "must be a finite number" + range + (unit.empty() ? "" : " (" + unit + ")");
+  return CLI::Validator(
+      [=](std::string& value) -> std::string {
+        const auto v = parse_number(value);
+        const bool ok = v && std::isfinite(*v) && (std::isnan(lo) || (lo_open ? *v > lo : *v >= lo)) &&
+                        (std::isnan(hi) || *v <= hi);
+        if (!ok) return "got " + shown(value) + "; " + expected;
+        std::ostringstream os;
+        os << std::setprecision(17) << *v;
+        value = os.str();
+        return {};
+      },
+      "");
+}
+
+constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+
+CLI::Validator thread_count() {
+  return whole_number(1, fluidbed::max_threads(), [](long long v) -> std::optional<std::string> {
+    return fluidbed::thread_count_problem(v);
+  });
+}
+
+// An empty path (a script's unset variable) would otherwise mean "the default" without a word.
+const CLI::Validator kNonEmptyPath(
+    [](std::string& value) -> std::string { return value.empty() ? "got \"\"; must be a path" : std::string(); },
+    "");
+
+// Reynolds numbers the closures table accepts. The formulas are evaluated correctly across it
+// (C_D grows as 1/Re below Re ~ 1); beyond it the slip speed that gives Re overflows or
+// underflows |v|^2 in double for plausible particles and gases.
+constexpr double kMinReynolds = 1e-6, kMaxReynolds = 1e6;
+constexpr double kMinVoidFraction = 1e-6;
+
+void print_warning(const std::string& warning) { std::cerr << "fluidbed: warning: " << warning << "\n"; }
 
 struct RunArguments {
   std::string config_path, output_dir, resume_dir, restart_file;
@@ -38,13 +152,15 @@ int run_command(const RunArguments& args) {
   using namespace fluidbed;
   const std::string& config_path = args.config_path;
   const double end_time = args.end_time;
-  const int threads = args.threads;
+  const ThreadChoice threads = choose_threads(args.threads);
   Config config = load_config(config_path);
   if (end_time >= 0.0) {
     config.end_time_s = end_time;
     config.source["time"]["end"] = end_time;  // the config stored with the output says what ran
   }
-  if (threads > 0) omp_set_num_threads(threads);
+  // Everything that can be known to fail is reported before the first step, and alone.
+  preflight(config, threads.threads, end_time >= 0.0 ? "--end" : "time.end");
+  if (threads.warning) print_warning(*threads.warning);
   RunOptions options;
   if (!args.output_dir.empty()) options.output_dir = args.output_dir;
   if (!args.resume_dir.empty()) {
@@ -105,21 +221,17 @@ int closures_command(double reynolds, double void_fraction, std::vector<double> 
   }
   const double d = shape.volume_equivalent_diameter();
   const double speed = reynolds * fluid.viscosity_pa_s / (void_fraction * fluid.density_kg_m3 * d);
+  // |v| is computed as sqrt(v.v): below ~1e-154 m/s it is 0 (and C_D came out as 0), above
+  // ~1e154 m/s infinite (and C_D NaN). Only a config's gas or particle can get there in range.
+  if (!(speed > 1e-150 && speed < 1e150)) {
+    throw UsageError("--re: Re = " + number_text(reynolds) + " is a slip of " + number_text(speed) +
+                     " m/s for this particle and gas, which the closures cannot evaluate in double precision; "
+                     "expected a slip between 1e-150 and 1e150 m/s");
+  }
   const char* columns[] = {"alpha_deg", "C_D", "chi", "C_L_hoerner", "C_L_zastawny", "F_drag_N", "F_lift_hoerner_N",
                            "F_lift_zastawny_N", "F_lift_zastawny_difelice_N"};
-  if (!csv) {
-    std::cout << "particle: length " << shape.total_length() << " m, width " << shape.width() << " m, d_p " << d
-              << " m, Phi " << shape.sphericity() << "; gas rho " << fluid.density_kg_m3 << " kg/m3, mu "
-              << fluid.viscosity_pa_s << " Pa s\nRe_p " << reynolds << ", eps_f " << void_fraction << " -> slip "
-              << speed << " m/s; drag voidage factor eps^(" << model.voidage_exponent_offset << " - chi)\n";
-  }
-  auto column_width = [&](std::size_t c) { return static_cast<int>(std::max<std::size_t>(12, std::strlen(columns[c]) + 2)); };
-  for (std::size_t c = 0; c < std::size(columns); ++c) {
-    if (csv) std::cout << (c ? "," : "") << columns[c];
-    else std::cout << std::setw(column_width(c)) << columns[c];
-  }
-  std::cout << "\n";
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  std::vector<std::array<double, 9>> rows;
   for (double alpha : alphas_deg) {
     // Slip along z, axis tilted by alpha from it.
     const Vec3 slip(0, 0, speed);
@@ -133,9 +245,32 @@ int closures_command(double reynolds, double void_fraction, std::vector<double> 
     const auto hoerner = with_lift(closures::LiftModel::Hoerner);
     const auto zastawny = with_lift(closures::LiftModel::Zastawny);
     const auto zastawny_df = with_lift(closures::LiftModel::ZastawnyDiFelice);
-    const double values[] = {alpha, hoerner.drag_coefficient, hoerner.chi, hoerner.lift_coefficient,
-                             zastawny.lift_coefficient, hoerner.drag(slip).norm(), hoerner.lift.norm(),
-                             zastawny.lift.norm(), zastawny_df.lift.norm()};
+    rows.push_back({alpha, hoerner.drag_coefficient, hoerner.chi, hoerner.lift_coefficient, zastawny.lift_coefficient,
+                    hoerner.drag(slip).norm(), hoerner.lift.norm(), zastawny.lift.norm(), zastawny_df.lift.norm()});
+    const auto& values = rows.back();
+    bool finite = values[1] > 0.0;
+    for (double v : values) finite = finite && std::isfinite(v);
+    if (!finite) {
+      throw UsageError("--re: at Re = " + number_text(reynolds) + ", eps = " + number_text(void_fraction) +
+                       ", alpha = " + number_text(alpha) + " deg the closures give C_D = " + number_text(values[1]) +
+                       ", F_drag = " + number_text(values[5]) +
+                       " N for this particle and gas; expected a Reynolds number or void fraction nearer 1");
+    }
+  }
+  // The whole table is checked before any of it is printed.
+  auto column_width = [&](std::size_t c) { return static_cast<int>(std::max<std::size_t>(12, std::strlen(columns[c]) + 2)); };
+  if (!csv) {
+    std::cout << "particle: length " << shape.total_length() << " m, width " << shape.width() << " m, d_p " << d
+              << " m, Phi " << shape.sphericity() << "; gas rho " << fluid.density_kg_m3 << " kg/m3, mu "
+              << fluid.viscosity_pa_s << " Pa s\nRe_p " << reynolds << ", eps_f " << void_fraction << " -> slip "
+              << speed << " m/s; drag voidage factor eps^(" << model.voidage_exponent_offset << " - chi)\n";
+  }
+  for (std::size_t c = 0; c < std::size(columns); ++c) {
+    if (csv) std::cout << (c ? "," : "") << columns[c];
+    else std::cout << std::setw(column_width(c)) << columns[c];
+  }
+  std::cout << "\n";
+  for (const auto& values : rows) {
     for (std::size_t c = 0; c < std::size(values); ++c) {
       if (csv) std::cout << (c ? "," : "") << std::setprecision(8) << values[c];
       else std::cout << std::setw(column_width(c)) << std::setprecision(6) << values[c];
@@ -164,7 +299,15 @@ int analyze_command(const AnalyzeArgs& a) {
   o.source = a.source == "online" ? ProfileSource::online
                                   : (a.source == "snapshots" ? ProfileSource::snapshots : ProfileSource::automatic);
   if (a.run_dirs.size() > 1 && a.out.empty()) {
-    throw std::runtime_error("analyze: several run folders need --out DIR for the combined figures");
+    throw UsageError("--out: several run folders need --out DIR for the combined figures");
+  }
+  if (a.from >= 0.0 && a.to >= 0.0 && !(a.to > a.from)) {
+    throw UsageError("--to: " + number_text(a.to) + " s is not after --from (" + number_text(a.from) +
+                     " s); expected an averaging window --from T0 --to T1 with T1 > T0");
+  }
+  if (!a.row_y.empty() && !(a.row_y[1] > a.row_y[0])) {
+    throw UsageError("--row-y: expected Y_MIN Y_MAX with Y_MAX > Y_MIN, got " + number_text(a.row_y[0]) + " " +
+                     number_text(a.row_y[1]));
   }
   std::vector<RunAnalysis> runs;
   for (const auto& d : a.run_dirs) {
@@ -182,10 +325,25 @@ int analyze_command(const AnalyzeArgs& a) {
   return 0;
 }
 
+// A file to be written: its folder must exist and it must not be a folder itself. Found here
+// rather than after the inputs have been read (or a script started).
+void check_output_file(const std::string& option, const std::filesystem::path& file, const std::string& what) {
+  const std::filesystem::path folder = file.parent_path().empty() ? "." : file.parent_path();
+  std::error_code error;
+  if (std::filesystem::is_directory(file, error)) {
+    throw UsageError(option + ": " + file.string() + " is a folder; expected the name of " + what);
+  }
+  if (!std::filesystem::is_directory(folder, error)) {
+    throw UsageError(option + ": " + file.string() + ": no folder " + folder.string() + "; expected " + what +
+                     " in an existing folder");
+  }
+}
+
 int export_command(const std::string& run_dir, const std::string& format, const std::string& ovito_out) {
   using namespace fluidbed;
   namespace fs = std::filesystem;
   const fs::path dir(run_dir);
+  if (!ovito_out.empty()) check_output_file("--ovito-out", ovito_out, "a dump file");
   if (format == "all" || format == "xdmf") {
     write_xdmf(dir / kRunXdmfName, run_xdmf_frames(dir));
     std::cout << "ParaView: " << (dir / kRunXdmfName).string() << "\n";
@@ -207,12 +365,17 @@ int plot_command(const std::string& snapshot, const std::string& color, const st
                  const std::vector<double>& slab) {
   using namespace fluidbed;
   QuicklookOptions o;
+  if (!slab.empty() && !(slab[1] > slab[0])) {
+    throw UsageError("--slab-y: expected Y_MIN Y_MAX with Y_MAX > Y_MIN, got " + number_text(slab[0]) + " " +
+                     number_text(slab[1]));
+  }
   o.color = color == "orientation" ? QuicklookColor::orientation : QuicklookColor::velocity_z;
   if (!slab.empty()) {
     o.slab_y_min_m = slab[0];
     o.slab_y_max_m = slab[1];
   }
   o.out = out.empty() ? std::filesystem::path(snapshot).replace_extension(".png") : std::filesystem::path(out);
+  if (!out.empty()) check_output_file("--out", o.out, "a PNG file");
   const std::string warning = plot_snapshot(snapshot, o);
   if (!warning.empty()) {
     std::cerr << "fluidbed: error: " << warning << "\n";
@@ -221,21 +384,37 @@ int plot_command(const std::string& snapshot, const std::string& color, const st
   return 0;  // the script names the figure
 }
 
+// CLI11's messages for the errors it finds itself (a missing value, an unknown option, a file that
+// does not exist) are readable; they only need to be one line in fluidbed's form.
+int report_error(const std::string& message, int exit_code, const char* prefix = "fluidbed: error: ") {
+  std::string line = message;
+  std::replace(line.begin(), line.end(), '\n', ' ');
+  std::cout << std::flush;
+  std::cerr << prefix << line << "\n";
+  return exit_code;
+}
+int usage_error(const std::string& message) { return report_error(message, 2); }
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"fluidbed: CFD-DEM simulation of dense gas-fluidized beds of spherocylinders"};
   app.set_version_flag("--version", std::string(fluidbed::kVersion) + " (" + fluidbed::kGitCommit + ")");
   app.require_subcommand(1);
+  const std::string thread_help = "1 to " + std::to_string(fluidbed::max_threads()) +
+                                  "; a warning above the " + std::to_string(fluidbed::hardware_threads()) +
+                                  " hardware threads";
 
   RunArguments run_args;
   CLI::App* run = app.add_subcommand("run", "Run a simulation from a JSON config (keys: docs/config.md)");
   run->add_option("config", run_args.config_path, "JSON config file")->required()->check(CLI::ExistingFile);
-  run->add_option("--threads", run_args.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
-      ->check(CLI::PositiveNumber);
-  CLI::Option* output = run->add_option("--output", run_args.output_dir, "Output folder (overrides output.dir in the config)");
-  run->add_option("--end", run_args.end_time, "Simulated end time, s (overrides time.end in the config)")
-      ->check(CLI::NonNegativeNumber);
+  run->add_option("--threads", run_args.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores; " + thread_help + ")")
+      ->transform(thread_count());
+  CLI::Option* output = run->add_option("--output", run_args.output_dir, "Output folder (overrides output.dir in the config)")
+                            ->check(kNonEmptyPath);
+  run->add_option("--end", run_args.end_time,
+                  "Simulated end time, s (overrides time.end in the config; at most 2^53 steps of the time step)")
+      ->transform(finite_number(0.0, kNone, "s"));
   CLI::Option* resume = run->add_option("--resume", run_args.resume_dir,
                                         "Continue the run in this folder from its checkpoint.h5 (same config; "
                                         "time.end and output may differ)")
@@ -252,11 +431,12 @@ int main(int argc, char** argv) {
   std::string closures_config;
   CLI::App* closures_cmd = app.add_subcommand(
       "closures", "Print drag and lift coefficients and forces per angle of attack for the configured particle");
-  closures_cmd->add_option("--re", reynolds, "Particle Reynolds number eps rho d_p |v_rel| / mu")
-      ->required()->check(CLI::PositiveNumber);
-  closures_cmd->add_option("--eps", void_fraction, "Void fraction eps_f (default 1)")->check(CLI::Range(1e-6, 1.0));
-  closures_cmd->add_option("--alpha", alphas, "Angles between axis and slip, degrees (default 0, 5, ..., 90)")
-      ->check(CLI::Range(0.0, 90.0));
+  closures_cmd->add_option("--re", reynolds, "Particle Reynolds number eps rho d_p |v_rel| / mu, 1e-6 to 1e6")
+      ->required()->transform(finite_number(kMinReynolds, kMaxReynolds, ""));
+  closures_cmd->add_option("--eps", void_fraction, "Void fraction eps_f, 1e-6 to 1 (default 1)")
+      ->transform(finite_number(kMinVoidFraction, 1.0, ""));
+  closures_cmd->add_option("--alpha", alphas, "Angles between axis and slip, 0 to 90 degrees (default 0, 5, ..., 90)")
+      ->transform(finite_number(0.0, 90.0, "degrees"));
   closures_cmd->add_flag("--csv", csv, "Comma-separated output");
   closures_cmd->add_option("--config", closures_config, "Take particle, gas and closure settings from this config")
       ->check(CLI::ExistingFile);
@@ -268,14 +448,16 @@ int main(int argc, char** argv) {
       "bench", "Time the DEM, the gas, the paper case and 8k/64k/512k-particle beds; print the table of docs/performance.md");
   bench->add_option("--config", bench_options.base_config, "Base config (default: the paper case)")
       ->check(CLI::ExistingFile)->capture_default_str();
-  bench->add_option("--bed", bench_options.bed_file, "Settled bed it starts from (HDF5)")->capture_default_str();
-  bench->add_option("--output", bench_options.output_dir, "Folder for the runs and bench.json / bench.md")->capture_default_str();
-  bench->add_option("--threads", bench_options.threads, "Thread counts to compare")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  bench->add_option("--bed", bench_options.bed_file, "Settled bed it starts from (HDF5)")
+      ->check(kNonEmptyPath)->capture_default_str();
+  bench->add_option("--output", bench_options.output_dir, "Folder for the runs and bench.json / bench.md")
+      ->check(kNonEmptyPath)->capture_default_str();
+  bench->add_option("--threads", bench_options.threads, "Thread counts to compare (each " + thread_help + ")")
+      ->transform(thread_count())->capture_default_str();
   bench->add_option("--tiles", bench_options.tiles, "Copies of the bed per axis for the scaling rows (1: 8k, 2: 64k, 4: 512k)")
-      ->check(CLI::Range(1, 8))->capture_default_str();
+      ->transform(whole_number(1, 8))->capture_default_str();
   bench->add_option("--paper-time", bench_options.paper_time_s, "Simulated seconds of the paper-case timing")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->transform(finite_number(0.0, kNone, "s", true))->capture_default_str();
   bench->add_option("--peers", peers_script, "Also run the LIGGGHTS and pisoFoam peers (benchmarks/peers/run_peers.sh)")
       ->check(CLI::ExistingFile);
   bench->add_flag("--quick", quick, "A two-minute look: 0.02 s of the paper case, 8k and 64k only");
@@ -285,16 +467,17 @@ int main(int argc, char** argv) {
   analyze->add_option("run_dir", analyze_args.run_dirs, "Run folder(s); several give one line each per figure")
       ->required()->check(CLI::ExistingDirectory);
   analyze->add_option("--from", analyze_args.from, "Start of the averaging window, s (default: the run's analysis.from)")
-      ->check(CLI::NonNegativeNumber);
+      ->transform(finite_number(0.0, kNone, "s"));
   analyze->add_option("--to", analyze_args.to, "End of the averaging window, s (default: the end of the run)")
-      ->check(CLI::NonNegativeNumber);
-  analyze->add_option("--heights", analyze_args.heights, "Heights of the profiles, m (default: the run's analysis.heights)");
+      ->transform(finite_number(0.0, kNone, "s"));
+  analyze->add_option("--heights", analyze_args.heights, "Heights of the profiles, m (default: the run's analysis.heights)")
+      ->transform(finite_number(0.0, kNone, "m"));
   analyze->add_option("--row-y", analyze_args.row_y, "y band of the cell row, m: Y_MIN Y_MAX (default: the run's analysis.row_y)")
-      ->expected(2);
+      ->expected(2)->transform(finite_number(kNone, kNone, "m"));
   analyze->add_option("--source", analyze_args.source,
                       "auto (profiles.h5 when it covers the request, else the snapshots), online or snapshots")
       ->check(CLI::IsMember({"auto", "online", "snapshots"}));
-  analyze->add_option("--out", analyze_args.out, "Output folder (default: RUN_DIR/analysis)");
+  analyze->add_option("--out", analyze_args.out, "Output folder (default: RUN_DIR/analysis)")->check(kNonEmptyPath);
   analyze->add_flag("--no-plots", analyze_args.no_plots, "Write the CSVs only");
 
   std::string sweep_file;
@@ -303,13 +486,15 @@ int main(int argc, char** argv) {
   bool sweep_no_plots = false, sweep_no_analysis = false;
   CLI::App* sweep = app.add_subcommand("sweep", "Run a base config under a list of overrides, then analyse them together");
   sweep->add_option("sweep_file", sweep_file, "Sweep JSON (format: docs/analysis.md)")->required()->check(CLI::ExistingFile);
-  sweep->add_option("--jobs", sweep_options.jobs, "Runs at the same time (default 1)")->check(CLI::PositiveNumber);
-  sweep->add_option("--threads", sweep_options.threads, "Threads for all runs together, split between the jobs (default: all cores)")
-      ->check(CLI::PositiveNumber);
+  sweep->add_option("--jobs", sweep_options.jobs, "Runs at the same time (default 1; at most the --threads limit)")
+      ->transform(thread_count());
+  sweep->add_option("--threads", sweep_options.threads,
+                    "Threads for all runs together, split between the jobs (default: all cores; " + thread_help + ")")
+      ->transform(thread_count());
   sweep->add_option("--end", sweep_end, "Simulated end time of every run, s (overrides the sweep's end_time)")
-      ->check(CLI::PositiveNumber);
-  sweep->add_option("--from", sweep_from, "Start of the averaging window, s")->check(CLI::NonNegativeNumber);
-  sweep->add_option("--to", sweep_to, "End of the averaging window, s")->check(CLI::NonNegativeNumber);
+      ->transform(finite_number(0.0, kNone, "s", true));
+  sweep->add_option("--from", sweep_from, "Start of the averaging window, s")->transform(finite_number(0.0, kNone, "s"));
+  sweep->add_option("--to", sweep_to, "End of the averaging window, s")->transform(finite_number(0.0, kNone, "s"));
   sweep->add_flag("--no-plots", sweep_no_plots, "Write the CSVs only");
   sweep->add_flag("--no-analysis", sweep_no_analysis, "Only run");
 
@@ -317,7 +502,8 @@ int main(int argc, char** argv) {
   CLI::App* export_cmd = app.add_subcommand("export", "Viewer files of a run: run.xdmf (ParaView) and particles.dump (OVITO)");
   export_cmd->add_option("run_dir", export_dir, "Run folder")->required()->check(CLI::ExistingDirectory);
   export_cmd->add_option("--format", export_format, "all, xdmf or ovito")->check(CLI::IsMember({"all", "xdmf", "ovito"}));
-  export_cmd->add_option("--ovito-out", export_ovito, "OVITO dump file (default: RUN_DIR/particles.dump)");
+  export_cmd->add_option("--ovito-out", export_ovito, "OVITO dump file (default: RUN_DIR/particles.dump)")
+      ->check(kNonEmptyPath);
 
   std::string plot_file, plot_color = "vz", plot_out;
   std::vector<double> plot_slab;
@@ -325,10 +511,28 @@ int main(int argc, char** argv) {
   plot->add_option("snapshot", plot_file, "Snapshot (.h5)")->required()->check(CLI::ExistingFile);
   plot->add_option("--color", plot_color, "Colour the particles by vz or orientation")
       ->check(CLI::IsMember({"vz", "orientation"}));
-  plot->add_option("--out", plot_out, "PNG file (default: the snapshot's name with .png)");
-  plot->add_option("--slab-y", plot_slab, "Only particles with centre y in [Y_MIN, Y_MAX], m")->expected(2);
+  plot->add_option("--out", plot_out, "PNG file (default: the snapshot's name with .png)")->check(kNonEmptyPath);
+  plot->add_option("--slab-y", plot_slab, "Only particles with centre y in [Y_MIN, Y_MAX], m")
+      ->expected(2)->transform(finite_number(kNone, kNone, "m"));
 
-  CLI11_PARSE(app, argc, argv);
+  // CLI11 answers a misspelt subcommand with "A subcommand is required", which hides the typo.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    const CLI::App& all = app;
+    for (const CLI::App* sub : all.get_subcommands([](const CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == argv[1];
+    }
+    if (!known) return usage_error(std::string("unknown subcommand \"") + argv[1] + "\"; expected one of " + names);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return usage_error(e.what());
+  }
   try {
     if (run->parsed()) return run_command(run_args);
     if (bench->parsed()) {
@@ -336,6 +540,9 @@ int main(int argc, char** argv) {
       if (quick) {  // explicit options still win
         if (bench->count("--paper-time") == 0) bench_options.paper_time_s = 0.02;
         if (bench->count("--tiles") == 0) bench_options.tiles = {1, 2};
+      }
+      for (const int t : bench_options.threads) {
+        if (const auto w = fluidbed::oversubscription_warning(t, "--threads")) print_warning(*w);
       }
       fluidbed::run_benchmarks(bench_options, std::cout);
       return 0;
@@ -346,6 +553,13 @@ int main(int argc, char** argv) {
       if (sweep_end > 0) sweep_options.end_time_s = sweep_end;
       if (sweep_from >= 0) sweep_options.from_s = sweep_from;
       if (sweep_to >= 0) sweep_options.to_s = sweep_to;
+      if (sweep_from >= 0 && sweep_to >= 0 && !(sweep_to > sweep_from)) {
+        throw UsageError("--to: " + number_text(sweep_to) + " s is not after --from (" + number_text(sweep_from) +
+                         " s); expected an averaging window --from T0 --to T1 with T1 > T0");
+      }
+      if (sweep_options.threads > 0) {
+        if (const auto w = fluidbed::oversubscription_warning(sweep_options.threads, "--threads")) print_warning(*w);
+      }
       sweep_options.plots = !sweep_no_plots;
       sweep_options.analyze = !sweep_no_analysis;
       sweep_options.log = &std::cout;
@@ -354,19 +568,19 @@ int main(int argc, char** argv) {
     if (export_cmd->parsed()) return export_command(export_dir, export_format, export_ovito);
     if (plot->parsed()) return plot_command(plot_file, plot_color, plot_out, plot_slab);
   } catch (const fluidbed::ConfigError& e) {
-    std::cerr << "fluidbed: error: " << e.what() << "\n";
-    return 2;
+    return report_error(e.what(), 2);
+  } catch (const UsageError& e) {
+    return report_error(e.what(), 2);
   } catch (const fluidbed::BlowUpError& e) {
-    std::cout << std::flush;
-    std::cerr << "fluidbed: error: " << e.what() << "\n";
-    return 3;
+    return report_error(e.what(), 3);
   } catch (const fluidbed::InterruptedError& e) {
-    std::cout << std::flush;
-    std::cerr << "fluidbed: " << e.what() << "\n";
-    return 128 + e.signal();
+    return report_error(e.what(), 128 + e.signal(), "fluidbed: ");
+  } catch (const std::bad_alloc&) {
+    // The run's arrays are checked against the memory before it starts (docs/reliability.md); this
+    // is what the estimate does not count, or memory taken by others since.
+    return report_error("out of memory (std::bad_alloc)", 1);
   } catch (const std::exception& e) {
-    std::cerr << "fluidbed: error: " << e.what() << "\n";
-    return 1;
+    return report_error(e.what(), 1);
   }
   return 0;
 }

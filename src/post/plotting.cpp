@@ -1,6 +1,10 @@
 #include "fluidbed/post/plotting.hpp"
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdlib>
+#include <fstream>
 #include <mutex>
 
 #include "fluidbed/io/subprocess.hpp"
@@ -67,14 +71,32 @@ std::string run_plot_script(const std::string& script, const std::vector<std::st
   if (!path) return "figures not drawn: " + why;
   std::vector<std::string> argv{*python, path->string()};
   argv.insert(argv.end(), args.begin(), args.end());
+  // The script's output goes to a log: a Python traceback (or matplotlib's chatter) on fluidbed's
+  // stderr would break its one-line errors; the last line of a traceback names the cause.
+  static std::atomic<int> calls{0};
+  const fs::path log = fs::temp_directory_path() / ("fluidbed_plot_" + std::to_string(::getpid()) + "_" +
+                                                    std::to_string(calls++) + ".log");
+  struct RemoveLog {
+    fs::path file;
+    ~RemoveLog() {
+      std::error_code ignored;
+      fs::remove(file, ignored);
+    }
+  } remove_log{log};
   int rc = 127;
   try {
-    rc = run_process(argv);
+    rc = run_process(argv, log);
   } catch (const std::exception& e) {
     return std::string("figures not drawn: ") + e.what();
   }
-  if (rc != 0) return "figures not drawn: " + path->string() + " exited with status " + std::to_string(rc);
-  return {};
+  if (rc == 0) return {};
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  }
+  return "figures not drawn: " + path->string() + " exited with status " + std::to_string(rc) +
+         (last.empty() ? std::string() : " (" + last + ")");
 }
 
 }  // namespace fluidbed

@@ -1,8 +1,11 @@
 #include "fluidbed/run/config.hpp"
 
+#include <climits>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+
+#include "fluidbed/run/preflight.hpp"
 
 namespace fluidbed {
 
@@ -165,6 +168,12 @@ Config parse_config(const nlohmann::json& j, const std::string& default_output_d
       root.fail("dem.dt", "(" + std::to_string(config.dem.dt_s) + " s) must divide gas.dt (" +
                            std::to_string(config.gas.dt_s) + " s) a whole number of times");
     }
+    // The substep count is an int in the run loop.
+    if (whole > static_cast<double>(INT_MAX)) {
+      std::ostringstream os;
+      os << "gas.dt / dem.dt is " << whole << " DEM steps per CFD step; expected at most " << INT_MAX;
+      root.fail("dem.dt", os.str());
+    }
     config.coupling.dem_steps_per_cfd_step = static_cast<int>(whole);
   } else if (root.has("coupling")) {
     root.fail("coupling", "needs gas.enabled = true and particles");
@@ -189,6 +198,7 @@ Config parse_config(const nlohmann::json& j, const std::string& default_output_d
   output.reject_unknown_keys();
 
   root.reject_unknown_keys();
+  check_step_counts(config, "time.end");
   return config;
 }
 

@@ -1,0 +1,357 @@
+#include "fluidbed/run/preflight.hpp"
+
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "fluidbed/closures/particle_fluid_force.hpp"
+
+namespace fluidbed {
+
+namespace {
+
+std::string number_text(double v, int precision = 6) {
+  std::ostringstream os;
+  os << std::setprecision(precision) << v;
+  return os.str();
+}
+
+std::string cells_text(const std::array<int, 3>& c) {
+  return "[" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) + "]";
+}
+
+// The kernel's numbers in kB, e.g. "MemAvailable:   23456789 kB".
+std::optional<double> meminfo_kib(const std::string& key, const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(key + ":", 0) != 0) continue;
+    std::istringstream fields(line.substr(key.size() + 1));
+    double kib = 0.0;
+    if (fields >> kib) return kib;
+  }
+  return std::nullopt;
+}
+
+std::optional<double> read_number_file(const std::string& file) {
+  std::ifstream in(file);
+  std::string text;
+  if (!(in >> text) || text == "max") return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// The tightest memory.max - memory.current of this process's cgroup v2 and its ancestors (a
+// limit set on a batch job's slice applies to every process below it).
+std::optional<double> cgroup_headroom_bytes() {
+  std::ifstream in("/proc/self/cgroup");
+  std::string line, path;
+  while (std::getline(in, line)) {
+    if (line.rfind("0::", 0) == 0) path = line.substr(3);
+  }
+  if (path.empty()) return std::nullopt;
+  std::optional<double> best;
+  for (;;) {
+    const std::string dir = "/sys/fs/cgroup" + (path == "/" ? std::string() : path);
+    const auto max = read_number_file(dir + "/memory.max");
+    const auto current = read_number_file(dir + "/memory.current");
+    if (max && current) best = std::min(best.value_or(*max - *current), *max - *current);
+    if (path == "/" || path.empty()) break;
+    const auto slash = path.find_last_of('/');
+    path = slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
+  }
+  return best;
+}
+
+// Cells of a uniform cell list: floor(length / edge) per axis, at least 1, as the DEM and the
+// insertion compute them (in int there, hence the limit checks).
+double list_cells(const Vec3& extent, double edge, double per_axis[3]) {
+  double total = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    per_axis[a] = std::max(1.0, std::floor(extent[a] / edge));
+    total *= per_axis[a];
+  }
+  return total;
+}
+
+// Config keys read as in ConfigReader's errors ("config: gas.cells: ..."); options and
+// environment variables as themselves.
+ConfigError input_error(const std::string& name, const std::string& message) {
+  const bool option = name.rfind("-", 0) == 0 || name == "OMP_NUM_THREADS" || name == "threads";
+  return ConfigError((option ? "" : "config: ") + name + ": " + message);
+}
+
+double neighbor_cell_edge(const Config& c) {
+  return c.shape.shaft_length_m + 2.0 * c.shape.radius_m + c.dem.neighbor.skin_m;
+}
+
+}  // namespace
+
+// --- Threads -------------------------------------------------------------------------------
+
+int hardware_threads() { return std::max(1, omp_get_num_procs()); }
+
+int max_threads() { return std::max(kMaxThreads, hardware_threads()); }
+
+std::optional<std::string> thread_count_problem(long long threads) {
+  if (threads < 1) return "got " + std::to_string(threads) + "; must be a whole number >= 1";
+  if (threads > max_threads()) {
+    return "got " + std::to_string(threads) + "; must be at most " + std::to_string(max_threads()) +
+           " (fluidbed's limit; this machine has " + std::to_string(hardware_threads()) + " hardware threads)";
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> oversubscription_warning(long long threads, const std::string& option) {
+  const int hardware = hardware_threads();
+  if (threads <= hardware) return std::nullopt;
+  // Every parallel loop ends at a barrier, which waits for the threads the kernel has parked.
+  return option + " " + std::to_string(threads) + " is more than the " + std::to_string(hardware) +
+         " hardware threads of this machine: threads will wait for each other at every barrier "
+         "(often ten times slower); use at most " + std::to_string(hardware);
+}
+
+ThreadChoice choose_threads(int requested) {
+  ThreadChoice choice;
+  if (requested > 0) {
+    choice.source = "--threads";
+    if (const auto problem = thread_count_problem(requested)) throw ConfigError("--threads: " + *problem);
+    omp_set_num_threads(requested);
+  } else if (const char* env = std::getenv("OMP_NUM_THREADS"); env && *env) {
+    choice.source = "OMP_NUM_THREADS";
+  }
+  // libgomp has parsed OMP_NUM_THREADS (its first level, for a list) by now; a value it rejects
+  // leaves the default, which needs no check.
+  const int threads = omp_get_max_threads();
+  if (const auto problem = thread_count_problem(threads)) {
+    throw ConfigError((choice.source.empty() ? std::string("threads") : choice.source) + ": " + *problem);
+  }
+  choice.threads = threads;
+  if (!choice.source.empty()) choice.warning = oversubscription_warning(threads, choice.source);
+  return choice;
+}
+
+// --- Step counts ---------------------------------------------------------------------------
+
+void check_step_count(double time_s, const std::string& time_name, double dt_s, const std::string& dt_name) {
+  const double steps = time_s / dt_s;
+  if (steps <= kMaxSteps) return;
+  const std::string count = std::isfinite(steps) ? number_text(steps, 3) : "over 1e308";
+  throw input_error(time_name, number_text(time_s) + " s is " + count + " steps of " + dt_name + " = " +
+                                   number_text(dt_s) + " s, beyond the step counter's 2^53; expected at most " +
+                                   number_text(kMaxSteps * dt_s, 5) + " s");
+}
+
+void check_step_counts(const Config& config, const std::string& end_name) {
+  const bool dem_steps = config.has_particles && !config.frozen_particles;
+  const double outer_dt = config.gas.enabled ? config.gas.dt_s : config.dem.dt_s;
+  const std::string outer_name = config.gas.enabled ? "gas.dt" : "dem.dt";
+  // dem.dt divides gas.dt, so the DEM step count is the larger one.
+  if (dem_steps) check_step_count(config.end_time_s, end_name, config.dem.dt_s, "dem.dt");
+  check_step_count(config.end_time_s, end_name, outer_dt, outer_name);
+  // The run turns each interval into a step count with llround as well.
+  check_step_count(config.output.snapshot_interval_s, "output.snapshot_interval", outer_dt, outer_name);
+  check_step_count(config.output.timeseries_interval_s, "output.timeseries_interval", outer_dt, outer_name);
+  check_step_count(config.output.checkpoint_interval_s, "output.checkpoint_interval", outer_dt, outer_name);
+}
+
+// --- Memory --------------------------------------------------------------------------------
+
+// GasSolver (cfd/gas_solver.hpp, stencil.hpp), counted array by array:
+//   per cell   15 doubles (eps, eps_old, p, p_prev, div, beta_particles, beta_total, the two zone
+//              coefficients, beta v_p and the source as 3 each) + 1 byte (in_zone)  = 121 B
+//              the pressure matrix: Stencil7, 8 doubles + 1 byte (red/black mask)  =  65 B
+//              multigrid CG: r, z, p, q and the V-cycle's residual, 5 doubles      =  40 B
+//                (or z-line CG: the factorisation and r, z, p, q, 6 doubles        =  48 B)
+//   per face   8 doubles (velocity, old velocity, eps on the face and its old value, rhs,
+//              H/a_P, d coefficient, work) + the momentum Stencil7 (65 B)         = 129 B
+//   per face of the largest component: the BiCGSTAB work vectors, 9 doubles       =  72 B
+//   per coarse multigrid cell (every level of 2x2x2 aggregation down to one cell):
+//              Stencil7 (65 B) + x, b, r (24 B)                                     =  89 B
+// With about 3 faces per cell: about 700 B per cell for the multigrid solver.
+double gas_solver_bytes(const GasConfig& gas) {
+  const double nx = gas.cells[0], ny = gas.cells[1], nz = gas.cells[2];
+  const double cells = nx * ny * nz;
+  const double faces[3] = {(nx + 1) * ny * nz, nx * (ny + 1) * nz, nx * ny * (nz + 1)};
+  const double all_faces = faces[0] + faces[1] + faces[2];
+  const double largest_face_set = std::max({faces[0], faces[1], faces[2]});
+  double bytes = cells * (121.0 + 65.0) + all_faces * 129.0 + largest_face_set * 72.0;
+  if (gas.pressure_preconditioner == PressurePreconditioner::multigrid) {
+    bytes += cells * 40.0;
+    // coarse_size in stencil.cpp: (m + 1) / 2 per axis, until a single cell.
+    long long mx = gas.cells[0], my = gas.cells[1], mz = gas.cells[2];
+    while (mx * my * mz > 1) {
+      mx = (mx + 1) / 2;
+      my = (my + 1) / 2;
+      mz = (mz + 1) / 2;
+      bytes += static_cast<double>(mx) * static_cast<double>(my) * static_cast<double>(mz) * 89.0;
+    }
+  } else {
+    bytes += cells * 48.0;
+  }
+  return bytes;
+}
+
+// ParticleState: id (8) + position, velocity, angular momentum, force, torque (5 x 24) +
+// orientation (32)                                                                  = 184 B
+// DemSolver: 12 wall springs (288), held external force, axis, contact velocity and angular
+// velocity (4 x 24)                                                                 = 384 B
+// NeighborList: cell of each particle and the particles by cell (2 x 4), shaft ends at the build
+// (48), the per-particle partner vector (24, its header), CSR offsets (8)           =  88 B
+// DemSolver's copy of the previous list: offsets                                     =   8 B
+// per listed pair: partner in the list, in the per-particle vector and in the previous list
+// (3 x 4), tangential spring now and in the previous list (2 x 24)                  =  60 B
+// per thread: the pair forces and torques of each thread (2 x 24) for every particle =  48 B
+double particle_solver_bytes(double particles, double pairs_per_particle, int threads) {
+  // Below kParallelMinParticles the pair loop runs on one thread, which allocates one buffer.
+  const double buffers = particles > static_cast<double>(kParallelMinParticles) ? threads : 1;
+  return particles * (184.0 + 384.0 + 88.0 + 8.0 + 60.0 * pairs_per_particle + 48.0 * buffers);
+}
+
+MemoryEstimate estimate_memory(const Config& config, int threads) {
+  MemoryEstimate m;
+  const bool gas = config.gas.enabled;
+  const bool particles = config.has_particles;
+  const bool coupled = gas && particles;
+  if (gas) {
+    const GasConfig& g = config.gas;
+    m.gas_cells = static_cast<double>(g.cells[0]) * g.cells[1] * g.cells[2];
+    const double faces = (g.cells[0] + 1.0) * g.cells[1] * g.cells[2] + g.cells[0] * (g.cells[1] + 1.0) * g.cells[2] +
+                         static_cast<double>(g.cells[0]) * g.cells[1] * (g.cells[2] + 1.0);
+    m.gas_solver_bytes = gas_solver_bytes(g);
+    // The coupling's cell fields: eps, beta, v_p, source, v_f and grad p (1 + 1 + 4 x 3 doubles).
+    if (coupled) m.gas_other_bytes += m.gas_cells * 14.0 * 8.0;
+    // The run's cell-velocity scratch for the time series (3 doubles).
+    m.gas_other_bytes += m.gas_cells * 3.0 * 8.0;
+    // The checkpoint written at the end: GasPersistentState (10 doubles per cell, the 3 face
+    // velocities) and the HDF5 file image of the same, assembled in memory before one write.
+    m.gas_other_bytes += 2.0 * (m.gas_cells * 10.0 * 8.0 + faces * 8.0);
+  }
+  if (particles) {
+    if (config.initial.kind == InitialKind::Generate) m.particles = static_cast<double>(config.initial.generate.count);
+    const double n = m.particles;
+    m.particle_solver_bytes = particle_solver_bytes(n, kListPairsPerParticle, threads);
+    if (coupled) {
+      // Per particle: the closure values (ParticleFluidForce) and the velocity at the exchange;
+      // the satellite points' cells (8 B) and counts (4 B) each, the CSR offsets and at least one
+      // occupied cell with its fraction (ParticleCellWeights).
+      const double points = config.coupling.satellite_points;
+      m.particle_other_bytes += n * (sizeof(closures::ParticleFluidForce) + sizeof(Vec3) + 12.0 * points + 8.0 + 8.0 + 16.0);
+    }
+    // The checkpoint: the particles (184 B), the DEM's state (list offsets, shaft ends, wall
+    // springs, held force: 368 B; partner and spring per pair: 28 B), and the file image of both.
+    m.particle_other_bytes += 2.0 * n * (184.0 + 368.0 + 28.0 * kListPairsPerParticle);
+    // The cell lists: the DEM's over the box (start offsets and the fill cursor, 2 ints per cell)
+    // and, for generated beds, the insertion's over the region (a std::vector<int> per cell);
+    // one is freed before the other is built.
+    double axes[3];
+    m.neighbor_grid_cells = list_cells(config.box_m, neighbor_cell_edge(config), axes);
+    m.neighbor_grid_bytes = 8.0 * m.neighbor_grid_cells;
+    if (config.initial.kind == InitialKind::Generate) {
+      const InsertionSettings& g = config.initial.generate;
+      const double insertion_cells =
+          list_cells(g.region_max - g.region_min, config.shape.shaft_length_m + 2.0 * config.shape.radius_m, axes);
+      m.neighbor_grid_bytes = std::max(m.neighbor_grid_bytes, insertion_cells * sizeof(std::vector<int>));
+    }
+  }
+  return m;
+}
+
+std::optional<double> available_memory_bytes() {
+  std::optional<double> available;
+  auto take = [&](std::optional<double> v) {
+    if (v) available = std::min(available.value_or(*v), std::max(0.0, *v));
+  };
+  if (const auto kib = meminfo_kib("MemAvailable", "/proc/meminfo")) take(*kib * 1024.0);
+  take(cgroup_headroom_bytes());
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+    const double mapped = meminfo_kib("VmSize", "/proc/self/status").value_or(0.0) * 1024.0;
+    take(static_cast<double>(limit.rlim_cur) - mapped);
+  }
+  return available;
+}
+
+std::string format_bytes(double bytes) {
+  static const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB", "ZiB", "YiB"};
+  std::size_t u = 0;
+  while (bytes >= 1024.0 && u + 1 < std::size(units)) {
+    bytes /= 1024.0;
+    ++u;
+  }
+  return number_text(bytes, 3) + " " + units[u];
+}
+
+void check_memory(const Config& config, int threads, std::optional<double> available) {
+  const MemoryEstimate m = estimate_memory(config, threads);
+  const double gas = m.gas_solver_bytes + m.gas_other_bytes;
+  const double particles = m.particle_solver_bytes + m.particle_other_bytes;
+  const double total = m.total();
+  if (available && total > *available) {
+    const std::string have = "but " + format_bytes(*available) + " are available";
+    std::string name, message;
+    if (gas >= particles && gas >= m.neighbor_grid_bytes) {
+      const double per_cell = gas / m.gas_cells;
+      const double fit = std::max(0.0, *available - (total - gas)) / per_cell;
+      name = "gas.cells";
+      message = cells_text(config.gas.cells) + " is " + number_text(m.gas_cells, 3) +
+                " cells, which need about " + format_bytes(gas) + " (" + number_text(std::round(per_cell), 6) +
+                " bytes per cell) with " + format_bytes(total - gas) + " for the rest of the run, " + have +
+                "; expected at most about " + number_text(fit, 3) + " cells on this machine";
+    } else if (particles >= m.neighbor_grid_bytes) {
+      const double per_particle = particles / m.particles;
+      const double fit = std::max(0.0, *available - (total - particles)) / per_particle;
+      name = "particles.initial.count";
+      message = number_text(m.particles, 6) + " particles need about " +
+                format_bytes(particles) + " (" + number_text(std::round(per_particle), 6) + " bytes each at " +
+                std::to_string(threads) + " thread(s)) with " + format_bytes(total - particles) +
+                " for the rest of the run, " + have + "; expected at most about " + number_text(fit, 3) +
+                " particles on this machine";
+    } else {
+      name = "domain.size";
+      message = "the DEM's cell list over the box (cells of " +
+                number_text(neighbor_cell_edge(config), 3) + " m, about one particle length) has " +
+                number_text(m.neighbor_grid_cells, 3) + " cells, which need about " +
+                format_bytes(m.neighbor_grid_bytes) + ", " + have +
+                "; expected a box of fewer particle lengths (are the sizes in metres?)";
+    }
+    throw input_error(name, message);
+  }
+  // The solvers count cells in int (the grids' loops, the multigrid's coarsening, the DEM's
+  // cell list): a machine with the memory for more still cannot run them.
+  constexpr double kMaxIndex = static_cast<double>(INT_MAX);
+  if (m.gas_cells > kMaxIndex) {
+    throw input_error("gas.cells", cells_text(config.gas.cells) + " is " + number_text(m.gas_cells, 3) +
+                      " cells; expected at most " + std::to_string(INT_MAX) + " (the solver's int cell index)");
+  }
+  if (m.neighbor_grid_cells > kMaxIndex) {
+    throw input_error("domain.size", "the DEM's cell list over the box has " + number_text(m.neighbor_grid_cells, 3) +
+                      " cells; expected at most " + std::to_string(INT_MAX) +
+                      " (its int cell index): a smaller box or longer particles (are the sizes in metres?)");
+  }
+  if (config.has_particles && config.initial.kind == InitialKind::Generate) {
+    const InsertionSettings& g = config.initial.generate;
+    double axes[3];
+    list_cells(g.region_max - g.region_min, config.shape.shaft_length_m + 2.0 * config.shape.radius_m, axes);
+    if (std::max({axes[0], axes[1], axes[2]}) > kMaxIndex) {
+      throw input_error("particles.initial.region", "more than " + std::to_string(INT_MAX) +
+                        " particle lengths along an axis; expected a smaller region (are the sizes in metres?)");
+    }
+  }
+}
+
+void preflight(const Config& config, int threads, const std::string& end_name) {
+  check_step_counts(config, end_name);
+  check_memory(config, threads, available_memory_bytes());
+}
+
+}  // namespace fluidbed
