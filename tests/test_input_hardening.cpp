@@ -46,25 +46,27 @@ TEST(Preflight, ThreadCountsOutsideTheLimitsAreRejectedWithTheMachinesCount) {
   EXPECT_NE(over->find("use at most " + std::to_string(hardware_threads())), std::string::npos) << *over;
 }
 
+// The message of the ConfigError that f throws ("" and a test failure if it throws none).
+template <class F>
+std::string config_error_of(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error";
+  return "";
+}
+
 TEST(Preflight, StepCounterLimitNamesTheLargestEndTime) {
   EXPECT_NO_THROW(check_step_count(kMaxSteps * 1e-5, "time.end", 1e-5, "dem.dt"));
-  try {
-    check_step_count(1e300, "time.end", 1e-5, "dem.dt");
-    FAIL() << "no error";
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    EXPECT_EQ(m.rfind("config: time.end: 1e+300 s is 1e+305 steps of dem.dt = 1e-05 s", 0), 0u) << m;
-    EXPECT_NE(m.find("expected at most 9.0072e+10 s"), std::string::npos) << m;
-  }
+  std::string m = config_error_of([] { check_step_count(1e300, "time.end", 1e-5, "dem.dt"); });
+  EXPECT_EQ(m.rfind("config: time.end: 1e+300 s is 1e+305 steps of dem.dt = 1e-05 s", 0), 0u) << m;
+  EXPECT_NE(m.find("expected at most 9.0072e+10 s"), std::string::npos) << m;
   // An option is named as itself; an end/dt that overflows to inf still gets a finite bound.
-  try {
-    check_step_count(1e308, "--end", 1e-4, "gas.dt");
-    FAIL() << "no error";
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    EXPECT_EQ(m.rfind("--end: 1e+308 s is over 1e308 steps", 0), 0u) << m;
-    EXPECT_NE(m.find("expected at most 9.0072e+11 s"), std::string::npos) << m;
-  }
+  m = config_error_of([] { check_step_count(1e308, "--end", 1e-4, "gas.dt"); });
+  EXPECT_EQ(m.rfind("--end: 1e+308 s is over 1e308 steps", 0), 0u) << m;
+  EXPECT_NE(m.find("expected at most 9.0072e+11 s"), std::string::npos) << m;
 }
 
 nlohmann::json small_coupled_config() {
@@ -83,23 +85,14 @@ TEST(Preflight, ConfigEndTimesAndIntervalsBeyondTheStepCounterAreConfigErrors) {
   EXPECT_THROW(parse_config(j), ConfigError);
   j = small_coupled_config();
   j["output"] = {{"checkpoint_interval", 1e300}};
-  try {
-    parse_config(j);
-    FAIL() << "no error";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("output.checkpoint_interval"), std::string::npos) << e.what();
-  }
+  std::string m = config_error_of([&] { parse_config(j); });
+  EXPECT_NE(m.find("output.checkpoint_interval"), std::string::npos) << m;
   j = small_coupled_config();
   j["gas"]["dt"] = 1.0;
   j["dem"] = {{"dt", 1e-300}};
   j["time"]["end"] = 0.0;
-  try {
-    parse_config(j);
-    FAIL() << "no error";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("DEM steps per CFD step; expected at most 2147483647"), std::string::npos)
-        << e.what();
-  }
+  m = config_error_of([&] { parse_config(j); });
+  EXPECT_NE(m.find("DEM steps per CFD step; expected at most 2147483647"), std::string::npos) << m;
 }
 
 TEST(Preflight, MemoryCheckNamesThePartThatDoesNotFit) {

@@ -82,11 +82,17 @@ void fill_cells(const MacGrid& g, CellVectorField& out, Value value) {
       }
 }
 
-void check_size(const std::vector<double>& v, std::size_t n, const char* what) {
+void check_size(const std::vector<double>& v, std::size_t n, const char* what, const char* component = "") {
   if (v.size() != n) {
-    throw std::invalid_argument(std::string("GasSolver: ") + what + " has " + std::to_string(v.size()) +
+    throw std::invalid_argument(std::string("GasSolver: ") + what + component + " has " + std::to_string(v.size()) +
                                 " values, expected one per cell (" + std::to_string(n) + ")");
   }
+}
+
+void check_cell_vector_size(const CellVectorField& f, std::size_t n, const char* what) {
+  check_size(f.x, n, what, " x");
+  check_size(f.y, n, what, " y");
+  check_size(f.z, n, what, " z");
 }
 
 }  // namespace
@@ -190,12 +196,8 @@ void GasSolver::set_particle_coupling(const std::vector<double>& beta, const Cel
                                       const CellVectorField& source) {
   const std::size_t n = eps_.size();
   check_size(beta, n, "beta");
-  check_size(vp.x, n, "particle velocity x");
-  check_size(vp.y, n, "particle velocity y");
-  check_size(vp.z, n, "particle velocity z");
-  check_size(source.x, n, "source x");
-  check_size(source.y, n, "source y");
-  check_size(source.z, n, "source z");
+  check_cell_vector_size(vp, n, "particle velocity");
+  check_cell_vector_size(source, n, "source");
   for (std::size_t c = 0; c < n; ++c) {
     if (!(beta[c] >= 0.0) || !std::isfinite(beta[c])) {
       throw std::invalid_argument("GasSolver: beta " + std::to_string(beta[c]) + " in cell " + std::to_string(c) +
@@ -813,11 +815,8 @@ void GasSolver::restore_persistent_state(const GasPersistentState& s) {
   check_size(s.void_fraction, n, "restored void fraction");
   check_size(s.void_fraction_old, n, "restored old void fraction");
   check_size(s.beta_kg_m3_s, n, "restored beta");
-  for (const CellVectorField* f : {&s.beta_particle_velocity, &s.source_n_m3}) {
-    check_size(f->x, n, "restored coupling field");
-    check_size(f->y, n, "restored coupling field");
-    check_size(f->z, n, "restored coupling field");
-  }
+  check_cell_vector_size(s.beta_particle_velocity, n, "restored beta v_p");
+  check_cell_vector_size(s.source_n_m3, n, "restored source");
   time_s_ = s.time_s;
   steps_ = s.steps;
   config_.inlet_velocity_m_s = s.inlet_velocity_m_s;

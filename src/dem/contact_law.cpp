@@ -10,34 +10,28 @@ double contact_duration(double k_n, double eta_n, double m_eff_kg) {
 }
 
 ContactLaw make_contact_law(const ContactSettings& config, double particle_mass_kg) {
+  // A wall is a body of infinite mass: the pair's reduced mass is the particle's.
+  auto coefficients = [&](double e_n, double m_eff_kg, double mu) {
+    ContactCoefficients c;
+    c.k_n = config.k_n;
+    c.eta_n = normal_damping(e_n, m_eff_kg, config.k_n);
+    c.k_t = config.k_t;
+    c.eta_t = config.eta_t_over_eta_n * c.eta_n;
+    c.mu = mu;
+    return c;
+  };
   ContactLaw law;
-  const double m_pair = 0.5 * particle_mass_kg;
-  law.particle.k_n = config.k_n;
-  law.particle.eta_n = normal_damping(config.e_n, m_pair, config.k_n);
-  law.particle.k_t = config.k_t;
-  law.particle.eta_t = config.eta_t_over_eta_n * law.particle.eta_n;
-  law.particle.mu = config.mu;
-  law.wall.k_n = config.k_n;
-  law.wall.eta_n = normal_damping(config.e_n_wall, particle_mass_kg, config.k_n);
-  law.wall.k_t = config.k_t;
-  law.wall.eta_t = config.eta_t_over_eta_n * law.wall.eta_n;
-  law.wall.mu = config.mu_wall;
+  law.particle = coefficients(config.e_n, 0.5 * particle_mass_kg, config.mu);
+  law.wall = coefficients(config.e_n_wall, particle_mass_kg, config.mu_wall);
   return law;
 }
 
 void contact_forces(const ContactCoefficients& c, double dt_s, ContactBatch& b, std::size_t count) {
-  double* __restrict nx = b.nx.data();
-  double* __restrict ny = b.ny.data();
-  double* __restrict nz = b.nz.data();
-  double* __restrict vx = b.vx.data();
-  double* __restrict vy = b.vy.data();
-  double* __restrict vz = b.vz.data();
-  double* __restrict sx = b.sx.data();
-  double* __restrict sy = b.sy.data();
-  double* __restrict sz = b.sz.data();
-  double* __restrict fx = b.fx.data();
-  double* __restrict fy = b.fy.data();
-  double* __restrict fz = b.fz.data();
+  // Distinct arrays: restrict lets the compiler keep the loop free of alias checks.
+  double *__restrict nx = b.nx.data(), *__restrict ny = b.ny.data(), *__restrict nz = b.nz.data();
+  double *__restrict vx = b.vx.data(), *__restrict vy = b.vy.data(), *__restrict vz = b.vz.data();
+  double *__restrict sx = b.sx.data(), *__restrict sy = b.sy.data(), *__restrict sz = b.sz.data();
+  double *__restrict fx = b.fx.data(), *__restrict fy = b.fy.data(), *__restrict fz = b.fz.data();
   const double* __restrict overlap = b.overlap.data();
 #pragma omp simd
   for (std::size_t k = 0; k < count; ++k) {

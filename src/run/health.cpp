@@ -15,11 +15,6 @@ namespace fluidbed {
 namespace {
 
 
-std::string vec_text(const Vec3& v) {
-  std::ostringstream os;
-  os << std::setprecision(6) << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return os.str();
-}
 
 std::string when(double time_s) {
   std::ostringstream os;

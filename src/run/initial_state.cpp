@@ -23,11 +23,6 @@ namespace fluidbed {
 
 namespace {
 
-std::string vec_text(const Vec3& v) {
-  std::ostringstream os;
-  os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return os.str();
-}
 
 std::string shape_text(const Spherocylinder& s) {
   std::ostringstream os;
