@@ -70,7 +70,9 @@ add_dependencies(fluidbed_core fluidbed_version)
 target_include_directories(fluidbed_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 # Nothing reads errno after a square root or traps on floating-point exceptions (blow-ups are found
 # by isfinite checks); honouring either keeps branches in the contact loop that stop it vectorising.
-target_compile_options(fluidbed_core PUBLIC -fno-math-errno -fno-trapping-math)
+# No fused multiply-add contraction either: the AVX2/AVX-512 versions of the dispatched kernels
+# (core/simd_dispatch.hpp) then compute the same bits as the baseline build on any machine.
+target_compile_options(fluidbed_core PUBLIC -fno-math-errno -fno-trapping-math -ffp-contract=off)
 if(FLUIDBED_NATIVE)
   target_compile_options(fluidbed_core PUBLIC -march=native)
 endif()

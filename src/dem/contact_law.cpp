@@ -1,5 +1,7 @@
 #include "fluidbed/dem/contact_law.hpp"
 
+#include "fluidbed/core/simd_dispatch.hpp"
+
 namespace fluidbed {
 
 double contact_duration(double k_n, double eta_n, double m_eff_kg) {
@@ -26,6 +28,7 @@ ContactLaw make_contact_law(const ContactSettings& config, double particle_mass_
   return law;
 }
 
+FLUIDBED_DISPATCHED
 void contact_forces(const ContactCoefficients& c, double dt_s, ContactBatch& b, std::size_t count) {
   // Distinct arrays: restrict lets the compiler keep the loop free of alias checks.
   double *__restrict nx = b.nx.data(), *__restrict ny = b.ny.data(), *__restrict nz = b.nz.data();

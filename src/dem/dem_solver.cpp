@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include "fluidbed/dem/integrator.hpp"
+#include "fluidbed/dem/pair_contacts.hpp"
 #include "fluidbed/dem/segment_distance.hpp"
 
 namespace fluidbed {
@@ -74,6 +75,13 @@ void DemSolver::update_neighbors(ParticleState& p) {
   }
 }
 
+namespace {
+
+// A vector of Vec3 as the xyz triples the batch kernels read (Eigen stores each as 3 doubles).
+const double* xyz(const std::vector<Vec3>& v) { return v.empty() ? nullptr : v.front().data(); }
+
+}  // namespace
+
 void DemSolver::compute_forces(ParticleState& p) {
   const std::size_t n = p.size();
   const Spherocylinder& shape = settings_.shape;
@@ -83,7 +91,10 @@ void DemSolver::compute_forces(ParticleState& p) {
   const double dt = settings_.dt_s;
   const Vec3 weight = shape.mass() * settings_.gravity_m_s2;
   const auto& partners = neighbors_.partners();
+  const auto& rows = neighbors_.pair_rows();
   const auto& offsets = neighbors_.offsets();
+  const double* position = xyz(p.position);
+  const double* axis = xyz(axes_);
   const std::size_t pair_count = neighbors_.pair_count();
   const ContactCoefficients& law = law_.particle;
   const double half_dt_over_m = 0.5 * dt / shape.mass();
@@ -138,56 +149,39 @@ void DemSolver::compute_forces(ParticleState& p) {
     for (std::size_t block = first; block < last; block += kRowsPerBlock) {
       const std::size_t block_end = std::min(last, block + kRowsPerBlock);
       batch.resize(offsets[block_end] - offsets[block]);
-      // Fine search. About half the listed pairs touch, so a branch on it would mispredict half
-      // the time: the pair is written to the batch either way and kept by advancing the count.
+      // Fine search over the block's listed pairs as one vectorised loop; about half of them
+      // touch, so a branch on it would mispredict half the time: every pair is compacted into
+      // the batch in place and kept by advancing the count.
+      const std::size_t pairs_first = offsets[block];
+      const std::size_t pairs = offsets[block_end] - pairs_first;
+      fine_search(position, axis, half, rows.data(), partners.data(), pairs_first, pairs, batch);
       std::size_t m = 0;
-      for (std::size_t i = block; i < block_end; ++i) {
-        const Vec3 xi = p.position[i];
-        const Vec3 ui = axes_[i];
-        for (std::size_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-          const int j = partners[k];
-          const auto cp = segment_closest_points(xi, ui, half, p.position[j], axes_[j], half);
-          const bool touching = cp.distance_squared < contact_range_sq;
-          batch.pair[m] = k;
-          batch.i[m] = i;
-          batch.j[m] = static_cast<std::size_t>(j);
-          batch.t1[m] = cp.t1;
-          batch.t2[m] = cp.t2;
-          batch.overlap[m] = cp.distance_squared;  // the distance squared until the geometry pass
-          m += touching;
-          // Contact ended (or never began): its history is dropped. Written only when set (rare),
-          // so the listed pairs that are apart do not dirty the spring array every step.
-          Vec3& spring = pair_spring_[k];
-          const bool set = (spring.x() != 0.0) | (spring.y() != 0.0) | (spring.z() != 0.0);
-          const bool stale = (!touching) & set;
-          if (stale) spring.setZero();
-        }
+      for (std::size_t q = 0; q < pairs; ++q) {
+        const std::size_t k = pairs_first + q;
+        const bool touching = batch.overlap[q] < contact_range_sq;
+        batch.pair[m] = k;
+        batch.i[m] = static_cast<std::size_t>(rows[k]);
+        batch.j[m] = static_cast<std::size_t>(partners[k]);
+        batch.t1[m] = batch.t1[q];
+        batch.t2[m] = batch.t2[q];
+        batch.overlap[m] = batch.overlap[q];  // the distance squared until the geometry pass
+        m += touching;
+        // Contact ended (or never began): its history is dropped. Written only when set (rare),
+        // so the listed pairs that are apart do not dirty the spring array every step.
+        Vec3& spring = pair_spring_[k];
+        const bool set = (spring.x() != 0.0) | (spring.y() != 0.0) | (spring.z() != 0.0);
+        const bool stale = (!touching) & set;
+        if (stale) spring.setZero();
       }
-      // Contact geometry of the touching pairs.
+      contact_geometry(position, axis, xyz(contact_velocity_), xyz(contact_angular_velocity_), xyz(pair_spring_),
+                       contact_range, batch, m);
+      // Shafts that intersect: the only meaningful normal is across both axes (or any, if parallel).
       for (std::size_t c = 0; c < m; ++c) {
-        const std::size_t i = batch.i[c], j = batch.j[c];
-        const Vec3& xi = p.position[i];
-        const Vec3& ui = axes_[i];
-        const Vec3& xj = p.position[j];
-        const Vec3& uj = axes_[j];
-        const Vec3 si = xi + batch.t1[c] * ui;
-        const Vec3 sj = xj + batch.t2[c] * uj;
-        Vec3 normal = sj - si;
-        const double distance = std::sqrt(batch.overlap[c]);
-        if (distance > 1e-12 * contact_range) {
-          normal *= 1.0 / distance;
-        } else {
-          // Shafts intersect: the only meaningful normal is across both axes (or any, if parallel).
-          normal = ui.cross(uj);
-          if (normal.squaredNorm() < 1e-24) normal = ui.unitOrthogonal();
-          normal.normalize();
-        }
-        const Vec3 contact_point = 0.5 * (si + sj);
-        const Vec3 arm_i = contact_point - xi;
-        const Vec3 arm_j = contact_point - xj;
-        const Vec3 v_rel = (contact_velocity_[i] + contact_angular_velocity_[i].cross(arm_i)) -
-                           (contact_velocity_[j] + contact_angular_velocity_[j].cross(arm_j));
-        batch.store(c, normal, contact_range - distance, arm_i, arm_j, v_rel, pair_spring_[batch.pair[c]]);
+        if (contact_range - batch.overlap[c] > 1e-12 * contact_range) continue;
+        Vec3 normal = axes_[batch.i[c]].cross(axes_[batch.j[c]]);
+        if (normal.squaredNorm() < 1e-24) normal = axes_[batch.i[c]].unitOrthogonal();
+        normal.normalize();
+        batch.nx[c] = normal.x(), batch.ny[c] = normal.y(), batch.nz[c] = normal.z();
       }
       contact_forces(law, dt, batch, m);
       for (std::size_t c = 0; c < m; ++c) {

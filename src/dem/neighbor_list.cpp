@@ -47,8 +47,17 @@ void NeighborList::build(const ParticleState& p, const std::vector<Vec3>& axes, 
   for (std::size_t i = 0; i < n; ++i) {
     std::copy(per_particle_[i].begin(), per_particle_[i].end(), partners_.begin() + offsets_[i]);
   }
+  index_pair_rows();
   skin_m_ = skin_m;
   ++builds_;
+}
+
+void NeighborList::index_pair_rows() {
+  pair_rows_.resize(partners_.size());
+  for (std::size_t i = 0; i + 1 < offsets_.size(); ++i) {
+    std::fill(pair_rows_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]),
+              pair_rows_.begin() + static_cast<std::ptrdiff_t>(offsets_[i + 1]), static_cast<int>(i));
+  }
 }
 
 bool NeighborList::needs_rebuild(const ParticleState& p, const std::vector<Vec3>& axes,
@@ -77,6 +86,7 @@ void NeighborList::restore(std::vector<std::size_t> offsets, std::vector<int> pa
   end_b_at_build_ = std::move(end_b);
   skin_m_ = skin_m;
   builds_ = builds;
+  index_pair_rows();
 }
 
 }  // namespace fluidbed

@@ -24,6 +24,8 @@ class NeighborList {
   std::size_t pair_count() const { return partners_.size(); }
   const std::vector<std::size_t>& offsets() const { return offsets_; }
   const std::vector<int>& partners() const { return partners_; }
+  // The row (particle i) of each listed pair, for loops over pairs rather than rows.
+  const std::vector<int>& pair_rows() const { return pair_rows_; }
   std::size_t builds() const { return builds_; }
   double skin() const { return skin_m_; }
   // Shaft end points at the last build: the reference of the rebuild criterion.
@@ -37,10 +39,13 @@ class NeighborList {
  private:
   std::vector<std::size_t> offsets_;
   std::vector<int> partners_;
+  std::vector<int> pair_rows_;
   std::vector<Vec3> end_a_at_build_, end_b_at_build_;
   double skin_m_ = 0.0;
   std::size_t builds_ = 0;
   // Reused between builds so a rebuild does not allocate.
+  void index_pair_rows();
+
   BinnedPoints binned_;
   std::vector<std::vector<int>> per_particle_;
 };
