@@ -50,6 +50,11 @@ void DemSolver::update_axes(const ParticleState& p) {
   for (std::size_t i = 0; i < n; ++i) axes_[i] = p.axis(i);
 }
 
+void DemSolver::flag_set_springs() {
+  pair_spring_set_.resize(pair_spring_.size());
+  for (std::size_t k = 0; k < pair_spring_.size(); ++k) pair_spring_set_[k] = pair_spring_[k] != Vec3::Zero();
+}
+
 void DemSolver::update_neighbors(ParticleState& p) {
   if (!neighbors_.needs_rebuild(p, axes_, settings_.shape)) return;
   // Carry each surviving pair's tangential spring over to the new list: both lists are sorted by
@@ -73,6 +78,7 @@ void DemSolver::update_neighbors(ParticleState& p) {
       }
     }
   }
+  flag_set_springs();
 }
 
 namespace {
@@ -142,44 +148,40 @@ void DemSolver::compute_forces(ParticleState& p) {
     double my_max_overlap = 0.0;
     std::size_t my_contacts = 0;
     ContactBatch& batch = thread_batch_[static_cast<std::size_t>(thread)];
-    // Rows in blocks: first the geometry of every touching pair of the block (the fine search),
-    // then the force law over those contacts as one flat loop without branches, which the
-    // compiler vectorises, then the sums. The batch stays in the L1 cache.
+    // Rows in blocks, in stages that are each a vectorised loop (pair_contacts.hpp): the fine
+    // search over the listed pairs, the geometry of the touching ones, the contact law; then the
+    // sums. The batch stays in the L1 cache.
     constexpr std::size_t kRowsPerBlock = 32;
     for (std::size_t block = first; block < last; block += kRowsPerBlock) {
       const std::size_t block_end = std::min(last, block + kRowsPerBlock);
       batch.resize(offsets[block_end] - offsets[block]);
-      // Fine search over the block's listed pairs as one vectorised loop; about half of them
-      // touch, so a branch on it would mispredict half the time: every pair is compacted into
-      // the batch in place and kept by advancing the count.
+      // About half the listed pairs touch, so a branch on it would mispredict half the time:
+      // every pair is written to the contact list and kept by advancing the count.
       const std::size_t pairs_first = offsets[block];
       const std::size_t pairs = offsets[block_end] - pairs_first;
       fine_search(position, axis, half, rows.data(), partners.data(), pairs_first, pairs, batch);
       std::size_t m = 0;
       for (std::size_t q = 0; q < pairs; ++q) {
         const std::size_t k = pairs_first + q;
-        const bool touching = batch.overlap[q] < contact_range_sq;
+        const bool touching = batch.distance_sq[q] < contact_range_sq;
         batch.pair[m] = k;
-        batch.i[m] = static_cast<std::size_t>(rows[k]);
-        batch.j[m] = static_cast<std::size_t>(partners[k]);
-        batch.t1[m] = batch.t1[q];
-        batch.t2[m] = batch.t2[q];
-        batch.overlap[m] = batch.overlap[q];  // the distance squared until the geometry pass
         m += touching;
         // Contact ended (or never began): its history is dropped. Written only when set (rare),
         // so the listed pairs that are apart do not dirty the spring array every step.
-        Vec3& spring = pair_spring_[k];
-        const bool set = (spring.x() != 0.0) | (spring.y() != 0.0) | (spring.z() != 0.0);
-        const bool stale = (!touching) & set;
-        if (stale) spring.setZero();
+        const bool stale = (!touching) & (pair_spring_set_[k] != 0);
+        if (stale) {
+          pair_spring_[k].setZero();
+          pair_spring_set_[k] = 0;
+        }
       }
       contact_geometry(position, axis, xyz(contact_velocity_), xyz(contact_angular_velocity_), xyz(pair_spring_),
-                       contact_range, batch, m);
+                       rows.data(), partners.data(), pairs_first, contact_range, batch, m);
       // Shafts that intersect: the only meaningful normal is across both axes (or any, if parallel).
       for (std::size_t c = 0; c < m; ++c) {
         if (contact_range - batch.overlap[c] > 1e-12 * contact_range) continue;
-        Vec3 normal = axes_[batch.i[c]].cross(axes_[batch.j[c]]);
-        if (normal.squaredNorm() < 1e-24) normal = axes_[batch.i[c]].unitOrthogonal();
+        const Vec3& ui = axes_[rows[batch.pair[c]]];
+        Vec3 normal = ui.cross(axes_[partners[batch.pair[c]]]);
+        if (normal.squaredNorm() < 1e-24) normal = ui.unitOrthogonal();
         normal.normalize();
         batch.nx[c] = normal.x(), batch.ny[c] = normal.y(), batch.nz[c] = normal.z();
       }
@@ -189,8 +191,9 @@ void DemSolver::compute_forces(ParticleState& p) {
         const Vec3 arm_i(batch.ax_i[c], batch.ay_i[c], batch.az_i[c]);
         const Vec3 arm_j(batch.ax_j[c], batch.ay_j[c], batch.az_j[c]);
         pair_spring_[batch.pair[c]] = Vec3(batch.sx[c], batch.sy[c], batch.sz[c]);
-        const std::size_t i = batch.i[c];
-        const std::size_t j = batch.j[c];
+        pair_spring_set_[batch.pair[c]] = (batch.sx[c] != 0.0) | (batch.sy[c] != 0.0) | (batch.sz[c] != 0.0);
+        const std::size_t i = static_cast<std::size_t>(rows[batch.pair[c]]);
+        const std::size_t j = static_cast<std::size_t>(partners[batch.pair[c]]);
         my_force[i] += f;
         my_torque[i] += arm_i.cross(f);
         my_force[j] -= f;
@@ -371,6 +374,7 @@ void DemSolver::restore_persistent_state(ParticleState& p, const DemPersistentSt
   require(s.external_force_n.size() == n, "external forces do not match the particle count");
   neighbors_.restore(s.list_offsets, s.list_partners, s.list_end_a_m, s.list_end_b_m, s.list_skin_m, s.list_builds);
   pair_spring_ = s.pair_spring_m;
+  flag_set_springs();
   wall_spring_ = s.wall_spring_m;
   external_force_ = s.external_force_n;
   stats_ = s.stats;

@@ -12,7 +12,7 @@ void fine_search(const double* __restrict x, const double* __restrict u, double 
                  const int* __restrict partners, std::size_t first, std::size_t count, ContactBatch& batch) {
   double* __restrict t1 = batch.t1.data();
   double* __restrict t2 = batch.t2.data();
-  double* __restrict d2 = batch.overlap.data();
+  double* __restrict d2 = batch.distance_sq.data();
 #pragma omp simd
   for (std::size_t q = 0; q < count; ++q) {
     const std::size_t i = 3 * static_cast<std::size_t>(rows[first + q]);
@@ -24,13 +24,13 @@ void fine_search(const double* __restrict x, const double* __restrict u, double 
 
 FLUIDBED_DISPATCHED
 void contact_geometry(const double* __restrict x, const double* __restrict u, const double* __restrict v,
-                      const double* __restrict w, const double* __restrict spring, double range, ContactBatch& b,
+                      const double* __restrict w, const double* __restrict spring, const int* __restrict rows,
+                      const int* __restrict partners, std::size_t first, double range, ContactBatch& b,
                       std::size_t count) {
   const std::size_t* __restrict pair = b.pair.data();
-  const std::size_t* __restrict bi = b.i.data();
-  const std::size_t* __restrict bj = b.j.data();
   const double* __restrict t1 = b.t1.data();
   const double* __restrict t2 = b.t2.data();
+  const double* __restrict d2 = b.distance_sq.data();
   double *__restrict nx = b.nx.data(), *__restrict ny = b.ny.data(), *__restrict nz = b.nz.data();
   double* __restrict overlap = b.overlap.data();
   double *__restrict ax_i = b.ax_i.data(), *__restrict ay_i = b.ay_i.data(), *__restrict az_i = b.az_i.data();
@@ -40,12 +40,12 @@ void contact_geometry(const double* __restrict x, const double* __restrict u, co
   const double touching_normal = 1e-12 * range;
 #pragma omp simd
   for (std::size_t c = 0; c < count; ++c) {
-    const std::size_t i = 3 * bi[c], j = 3 * bj[c], k = 3 * pair[c];
+    const std::size_t k = pair[c], q = k - first;
+    const std::size_t i = 3 * static_cast<std::size_t>(rows[k]), j = 3 * static_cast<std::size_t>(partners[k]);
     // Closest points of the shafts; the contact point is their midpoint.
-    const double si_x = x[i] + t1[c] * u[i], si_y = x[i + 1] + t1[c] * u[i + 1], si_z = x[i + 2] + t1[c] * u[i + 2];
-    const double sj_x = x[j] + t2[c] * u[j], sj_y = x[j + 1] + t2[c] * u[j + 1], sj_z = x[j + 2] + t2[c] * u[j + 2];
-    const double distance = std::sqrt(overlap[c]);
-    // Shafts that (nearly) intersect have no normal here: DemSolver fixes those rare contacts up.
+    const double si_x = x[i] + t1[q] * u[i], si_y = x[i + 1] + t1[q] * u[i + 1], si_z = x[i + 2] + t1[q] * u[i + 2];
+    const double sj_x = x[j] + t2[q] * u[j], sj_y = x[j + 1] + t2[q] * u[j + 1], sj_z = x[j + 2] + t2[q] * u[j + 2];
+    const double distance = std::sqrt(d2[q]);
     const double inverse = 1.0 / (distance > touching_normal ? distance : 1.0);
     nx[c] = (sj_x - si_x) * inverse;
     ny[c] = (sj_y - si_y) * inverse;
@@ -60,7 +60,7 @@ void contact_geometry(const double* __restrict x, const double* __restrict u, co
     vx[c] = (v[i] + (w[i + 1] * aiz - w[i + 2] * aiy)) - (v[j] + (w[j + 1] * ajz - w[j + 2] * ajy));
     vy[c] = (v[i + 1] + (w[i + 2] * aix - w[i] * aiz)) - (v[j + 1] + (w[j + 2] * ajx - w[j] * ajz));
     vz[c] = (v[i + 2] + (w[i] * aiy - w[i + 1] * aix)) - (v[j + 2] + (w[j] * ajy - w[j + 1] * ajx));
-    sx[c] = spring[k], sy[c] = spring[k + 1], sz[c] = spring[k + 2];
+    sx[c] = spring[3 * k], sy[c] = spring[3 * k + 1], sz[c] = spring[3 * k + 2];
   }
 }
 

@@ -96,18 +96,21 @@ __attribute__((always_inline)) inline Vec3 contact_force(const ContactCoefficien
   return f;
 }
 
-// The touching pairs of a block of rows, one array per quantity (see DemSolver::compute_forces):
-// the batch form of the law reads normal, overlap, relative velocity and spring, and writes the
-// spring and the force on particle i.
+// A block of rows of the pair loop, one array per quantity (see DemSolver::compute_forces): the
+// batch form of the law reads normal, overlap, relative velocity and spring, and writes the spring
+// and the force on particle i.
 struct ContactBatch {
-  std::vector<std::size_t> pair, i, j;
-  std::vector<double> t1, t2, nx, ny, nz, overlap, ax_i, ay_i, az_i, ax_j, ay_j, az_j, vx, vy, vz, sx, sy, sz, fx, fy, fz;
+  // Per listed pair of the batch (the fine search): closest-point parameters, squared distance.
+  std::vector<double> t1, t2, distance_sq;
+  // Per contact: its listed pair, then what the geometry and the law read and write.
+  std::vector<std::size_t> pair;
+  std::vector<double> nx, ny, nz, overlap, ax_i, ay_i, az_i, ax_j, ay_j, az_j, vx, vy, vz, sx, sy, sz, fx, fy, fz;
 
   void resize(std::size_t capacity) {
     if (pair.size() >= capacity) return;
-    for (auto* v : {&pair, &i, &j}) v->resize(capacity);
-    for (auto* v : {&t1, &t2, &nx, &ny, &nz, &overlap, &ax_i, &ay_i, &az_i, &ax_j, &ay_j, &az_j, &vx, &vy, &vz, &sx, &sy, &sz, &fx,
-                    &fy, &fz}) {
+    pair.resize(capacity);
+    for (auto* v : {&t1, &t2, &distance_sq, &nx, &ny, &nz, &overlap, &ax_i, &ay_i, &az_i, &ax_j, &ay_j, &az_j, &vx, &vy, &vz,
+                    &sx, &sy, &sz, &fx, &fy, &fz}) {
       v->resize(capacity);
     }
   }

@@ -86,11 +86,15 @@ class DemSolver {
   void update_neighbors(ParticleState& p);
   void compute_forces(ParticleState& p);
   void add_wall_forces(ParticleState& p);
+  void flag_set_springs();
 
   DemSettings settings_;
   ContactLaw law_;
   NeighborList neighbors_;
   std::vector<Vec3> pair_spring_;  // tangential spring of each Verlet-list pair (zero: no contact)
+  // 1 where pair_spring_ is non-zero: the pair loop reads a byte, not a spring, for each listed
+  // pair that does not touch (half of them) to find the springs of contacts that just ended.
+  std::vector<unsigned char> pair_spring_set_;
   std::vector<Vec3> wall_spring_;  // kWallSlotsPerParticle per particle
   // Each particle's vertical wall force (all walls, side walls) of the last evaluation, summed in
   // particle order afterwards so the totals do not depend on the thread count.

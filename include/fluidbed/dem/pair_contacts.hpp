@@ -13,15 +13,18 @@ namespace fluidbed {
 
 // Listed pairs [first, first + count): pair q's particles are rows[first + q] and
 // partners[first + q]; writes the closest-point parameters to batch.t1[q], batch.t2[q] and the
-// squared shaft distance to batch.overlap[q] (segment_distance.hpp).
+// squared shaft distance to batch.distance_sq[q] (segment_distance.hpp).
 void fine_search(const double* position_xyz, const double* axis_xyz, double half_shaft_m, const int* rows,
                  const int* partners, std::size_t first, std::size_t count, ContactBatch& batch);
 
-// Contacts [0, count) of the batch, with pair, i, j, t1, t2 and the squared distance (in overlap)
-// set: the normal (from i to j), overlap, lever arms, the velocity of i relative to j at the
-// contact point, and the pair's tangential spring, ready for contact_forces().
+// Contacts [0, count) of the batch, each the listed pair batch.pair[c] (>= first, with the fine
+// search's results at index pair - first): the normal (from the row's particle to the partner),
+// overlap, lever arms, the velocity of the first relative to the second at the contact point, and
+// the pair's tangential spring, ready for contact_forces(). Shafts that (nearly) intersect get no
+// normal here (DemSolver fixes those rare contacts up).
 void contact_geometry(const double* position_xyz, const double* axis_xyz, const double* velocity_xyz,
-                      const double* angular_velocity_xyz, const double* pair_spring_xyz, double contact_range_m,
-                      ContactBatch& batch, std::size_t count);
+                      const double* angular_velocity_xyz, const double* pair_spring_xyz, const int* rows,
+                      const int* partners, std::size_t first, double contact_range_m, ContactBatch& batch,
+                      std::size_t count);
 
 }  // namespace fluidbed
