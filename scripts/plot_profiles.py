@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """Draws the paper's profile figures (Mema et al. 2017, Figs. of v_z, eps_f and orientation)
 from the profiles.csv that `fluidbed analyze` / `fluidbed sweep` write: one figure per quantity,
-one panel per height, one line per run, against x normalised by the bed width.
+one panel per height, one line per run, against x normalised by the bed width; where the CSV has
+standard errors, a band of +-2 of them (the criterion for a real difference). The same script draws
+cases_profiles.csv (one line per case, the combined within-run and seed-to-seed error).
 
-Writes OUT_DIR/v_z.png, OUT_DIR/eps_f.png and OUT_DIR/orientation.png.
+Writes OUT_DIR/PREFIXv_z.png, OUT_DIR/PREFIXeps_f.png and OUT_DIR/PREFIXorientation.png.
 
-Usage: /usr/bin/python3 scripts/plot_profiles.py PROFILES_CSV [--out-dir DIR] [--dpi 130]
+Usage: /usr/bin/python3 scripts/plot_profiles.py PROFILES_CSV [--out-dir DIR] [--prefix P] [--dpi 130]
 """
 import argparse
 import csv
@@ -17,11 +19,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-QUANTITIES = [
-    ("v_z_m_s", "v_z.png", r"particle $v_z$ (m/s)", "time-averaged particle velocity along the flow (Eq. 15)", True),
-    ("eps_f", "eps_f.png", r"void fraction $\varepsilon_f$", "time-averaged void fraction", False),
+QUANTITIES = [  # column, figure, axis label, title, zero line, standard-error column
+    ("v_z_m_s", "v_z.png", r"particle $v_z$ (m/s)", "time-averaged particle velocity along the flow (Eq. 15)", True, "v_z_se_m_s"),
+    ("eps_f", "eps_f.png", r"void fraction $\varepsilon_f$", "time-averaged void fraction", False, "eps_f_se"),
     ("uz2_minus_third", "orientation.png", r"$\langle u_z^2\rangle - 1/3$",
-     "orientation (> 0: along the flow, < 0: across it)", True),
+     "orientation (> 0: along the flow, < 0: across it)", True, "uz2_se"),
 ]
 
 
@@ -46,6 +48,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("profiles_csv", help="profiles.csv written by fluidbed analyze or sweep")
     parser.add_argument("--out-dir", default=None, help="folder for the PNGs (default: the CSV's folder)")
+    parser.add_argument("--prefix", default="", help="put before each PNG's name (e.g. cases_)")
     parser.add_argument("--dpi", type=int, default=130)
     args = parser.parse_args()
     runs = read(args.profiles_csv)
@@ -54,14 +57,19 @@ def main():
     heights = sorted({float(r["height_m"]) for rows in runs.values() for r in rows})
     first = next(iter(runs.values()))[0]
     window = f"t = {num(first['time_from_s']):g} to {num(first['time_to_s']):g} s"
-    for column, name, ylabel, title, zero_line in QUANTITIES:
+    for column, name, ylabel, title, zero_line, se_column in QUANTITIES:
         fig, axes = plt.subplots(1, len(heights), figsize=(4.0 * len(heights), 3.4), sharey=True, squeeze=False)
         for ax, z in zip(axes[0], heights):
             for label, rows in runs.items():
                 sel = [r for r in rows if abs(float(r["height_m"]) - z) < 1e-12]
                 sel.sort(key=lambda r: float(r["x_over_width"]))
-                ax.plot([float(r["x_over_width"]) for r in sel], [num(r[column]) for r in sel], marker="o", ms=3.5,
-                        lw=1.2, label=label)
+                x = [float(r["x_over_width"]) for r in sel]
+                y = [num(r[column]) for r in sel]
+                line, = ax.plot(x, y, marker="o", ms=3.5, lw=1.2, label=label)
+                se = [num(r.get(se_column, "nan")) for r in sel]
+                if any(not math.isnan(e) for e in se):
+                    ax.fill_between(x, [v - 2 * e for v, e in zip(y, se)], [v + 2 * e for v, e in zip(y, se)],
+                                    color=line.get_color(), alpha=0.18, lw=0)
             if zero_line:
                 ax.axhline(0.0, color="k", lw=0.6, ls=":")
             ax.set_title(f"z = {z:g} m", fontsize=10)
@@ -70,9 +78,10 @@ def main():
             ax.grid(alpha=0.3)
         axes[0][0].set_ylabel(ylabel)
         axes[0][-1].legend(fontsize=8)
-        fig.suptitle(f"{title}; {window}", fontsize=10)
+        bands = "; bands: +-2 standard errors" if any(se_column in r for rows in runs.values() for r in rows) else ""
+        fig.suptitle(f"{title}; {window}{bands}", fontsize=10)
         fig.tight_layout()
-        path = os.path.join(out_dir, name)
+        path = os.path.join(out_dir, args.prefix + name)
         fig.savefig(path, dpi=args.dpi)
         plt.close(fig)
         print(f"figure: {path}")

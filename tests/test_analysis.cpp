@@ -157,13 +157,18 @@ TEST(BedDiagnostics, StatisticsOverTheWindow) {
     }
   }
   const CsvTable table = read_csv_table(dir / "timeseries.csv");
-  const BedDiagnostics d = bed_diagnostics(table, 1.0, 3.99, 790.0);
+  BedReference reference;
+  reference.bed_weight_per_area_pa = 790.0;
+  const BedDiagnostics d = bed_diagnostics(table, 1.0, 3.99, reference);
   EXPECT_EQ(d.pressure_drop_pa.samples, 300u);
   EXPECT_NEAR(d.pressure_drop_pa.mean, 800.0, 1e-9);         // whole periods
   EXPECT_NEAR(d.pressure_drop_pa.std_dev, 10.0 / std::sqrt(2.0), 1e-6);
   EXPECT_NEAR(d.pressure_drop_pa.dominant_frequency_hz, 2.0, 0.05);
   EXPECT_NEAR(d.bed_height_m.mean, 0.2, 1e-12);
-  EXPECT_NE(bed_diagnostics_csv_rows("a", d).find("a,pressure_drop,Pa,300,"), std::string::npos);
+  EXPECT_NE(bed_diagnostics_csv_rows("a", d).find("a,bed_pressure_drop,Pa,300,"), std::string::npos);
+  // The pressure field's gas head between the taps is taken off before the comparison.
+  reference.gas_head_pa = 5.886;
+  EXPECT_NEAR(bed_diagnostics(table, 1.0, 3.99, reference).pressure_drop_pa.mean, 800.0 - 5.886, 1e-9);
   fs::remove_all(dir);
 }
 

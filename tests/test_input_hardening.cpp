@@ -3,6 +3,13 @@
 // memory estimate against what the solvers really allocate.
 #include <gtest/gtest.h>
 #include <malloc.h>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define FLUIDBED_TEST_UNDER_ASAN 1
+#include <sanitizer/allocator_interface.h>
+#else
+#define FLUIDBED_TEST_UNDER_ASAN 0
+#endif
 #include <omp.h>
 
 #include "cli_runner.hpp"
@@ -145,10 +152,16 @@ TEST(Preflight, AvailableMemoryIsReadOnLinux) {
 }
 
 // Bytes handed out by malloc: the main arena's and every mmapped chunk (all large arrays, with
-// the threshold fixed low so that it does not adapt to what earlier tests freed).
+// the threshold fixed low so that it does not adapt to what earlier tests freed). AddressSanitizer
+// replaces malloc and glibc's mallinfo2 then reports nothing, so the sanitizer build asks ASan's
+// own allocator instead.
 double heap_in_use() {
+#if FLUIDBED_TEST_UNDER_ASAN
+  return static_cast<double>(__sanitizer_get_current_allocated_bytes());
+#else
   const struct mallinfo2 m = mallinfo2();
   return static_cast<double>(m.uordblks) + static_cast<double>(m.hblkhd);
+#endif
 }
 
 TEST(Preflight, GasEstimateIsWhatTheSolverAllocates) {

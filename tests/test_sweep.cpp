@@ -171,5 +171,35 @@ TEST_F(SweepTest, CombinedAnalysisHasALinePerRun) {
   EXPECT_TRUE(vz.has("zastawny"));
 }
 
+// Runs that name one "case" (here: two bed seeds) are pooled, and each case is compared with the first.
+TEST_F(SweepTest, RunsOfOneCasePoolIntoCaseMeansAndComparisons) {
+  write("base.json", R"({
+    "domain": {"size": [0.04, 0.04, 0.12]},
+    "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
+                  "initial": {"count": 60, "region": {"min": [0, 0, 0.005], "max": [0.04, 0.04, 0.06]},
+                              "settle": {"enabled": false}}},
+    "gas": {"enabled": true, "cells": [4, 4, 12], "inlet_velocity": 1.0},
+    "analysis": {"heights": [0.015], "row_y": [0.02, 0.03]},
+    "time": {"end": 0.01}})");
+  const fs::path file = write("s.json", R"({"base": ")" + (dir_ / "base.json").string() + R"(", "output_dir": ")" +
+                                            (dir_ / "out").string() + R"(", "analysis": {"from": 0},
+    "runs": [{"name": "a1", "case": "A", "override": {"particles.initial.seed": 1}},
+             {"name": "a2", "case": "A", "override": {"particles.initial.seed": 2}},
+             {"name": "b1", "case": "B", "override": {"particles.initial.seed": 3, "coupling.lift": "zastawny"}}]})");
+  std::string output;
+  ASSERT_EQ(sweep(file, "--jobs 1 --threads 1 --no-plots", &output), 0) << output;
+  const CsvTable cases = read_csv_table(dir_ / "out/analysis/cases_profiles.csv");
+  ASSERT_EQ(cases.column("runs").size(), 8u);  // 2 cases x 4 x cells
+  EXPECT_EQ(cases.column("runs").front(), 2.0);
+  EXPECT_EQ(cases.column("runs").back(), 1.0);
+  // Case A's mean is the mean of its two runs.
+  const CsvTable runs = read_csv_table(dir_ / "out/analysis/profiles.csv");
+  const auto& eps = runs.column("eps_f");
+  EXPECT_NEAR(cases.column("eps_f")[1], 0.5 * (eps[1] + eps[5]), 1e-9);
+  EXPECT_TRUE(fs::exists(dir_ / "out/analysis/comparison.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/analysis/cases_regime.csv"));
+  EXPECT_NE(output.find("B vs A"), std::string::npos) << output;
+}
+
 }  // namespace
 }  // namespace fluidbed

@@ -3,9 +3,11 @@
 
 Reads RUN_DIR/timeseries.csv, plots the bed pressure drop against the superficial velocity,
 and estimates U_mf as the velocity where a straight line through the rising (packed-bed) part
-meets the plateau (the mean pressure drop over the last 20 % of the ramp).
+meets the plateau (the mean pressure drop over the last 20 % of the ramp). Like with like: the
+measured pressure drop includes the gas head rho_f g (z_high - z_low) between the taps (5.827 Pa for
+the ramp configs' 0.005 and 0.5 m taps in air), taken off before it is set against the buoyant weight.
 
-Usage: /usr/bin/python3 scripts/validation/umf.py RUN_DIR [--weight PA] [--out FILE.png]
+Usage: /usr/bin/python3 scripts/validation/umf.py RUN_DIR [--weight PA] [--gas-head PA] [--out FILE.png]
 """
 import argparse
 import csv
@@ -17,13 +19,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def read_series(path):
+def read_series(path, gas_head):
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     if not rows or "inlet_velocity_m_s" not in rows[0]:
         sys.exit(f"{path}: no inlet_velocity_m_s column (not a coupled run?)")
     u = [float(r["inlet_velocity_m_s"]) for r in rows]
-    dp = [float(r["pressure_drop_pa"]) for r in rows]
+    dp = [float(r["pressure_drop_pa"]) - gas_head for r in rows]
     return u, dp
 
 
@@ -49,9 +51,11 @@ def main():
     parser.add_argument("run_dir")
     parser.add_argument("--weight", type=float, default=790.9, help="buoyant bed weight per area, Pa")
     parser.add_argument("--measured-umf", type=float, default=1.3)
+    parser.add_argument("--gas-head", type=float, default=5.827,
+                        help="rho_f g (z_high - z_low) of the pressure taps, Pa (taken off the measured drop)")
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
-    u, dp = read_series(f"{args.run_dir}/timeseries.csv")
+    u, dp = read_series(f"{args.run_dir}/timeseries.csv", args.gas_head)
     first, umf, plateau = estimate_umf(u, dp, args.weight)
     print(f"simulated U_mf {umf:.3f} m/s from the knee of the packed-bed branch, {first:.3f} m/s where the "
           f"pressure drop first reaches the bed weight {args.weight:.1f} Pa (measured {args.measured_umf} m/s); "

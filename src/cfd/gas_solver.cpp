@@ -643,10 +643,14 @@ void GasSolver::finish_diagnostics(double dt, bool steady, GasStepDiagnostics& d
     cfl = std::max(cfl, vmax * dt / h[c]);
   }
   d.cfl = steady ? 0.0 : cfl;
-  const double z_low = config_.pressure_drop_heights_m ? (*config_.pressure_drop_heights_m)[0] : 0.5 * g.dz_m;
-  const double z_high = config_.pressure_drop_heights_m ? (*config_.pressure_drop_heights_m)[1] : g.lz_m - 0.5 * g.dz_m;
+  const auto [z_low, z_high] = pressure_drop_taps_m(config_, g);
   d.pressure_drop_pa = mean_pressure_at(z_low) - mean_pressure_at(z_high);
   d.clamped_cells = clamped_cells_;
+}
+
+std::array<double, 2> pressure_drop_taps_m(const GasConfig& config, const MacGrid& grid) {
+  if (config.pressure_drop_heights_m) return *config.pressure_drop_heights_m;
+  return {0.5 * grid.dz_m, grid.lz_m - 0.5 * grid.dz_m};
 }
 
 GasStepDiagnostics GasSolver::step(double dt) {

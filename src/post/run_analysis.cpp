@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fluidbed/post/case_comparison.hpp"
 #include "fluidbed/post/plotting.hpp"
 #include "fluidbed/record/run_recorder.hpp"
 #include "fluidbed/io/atomic_file.hpp"
@@ -61,11 +62,45 @@ std::string number(double v) {
   return os.str();
 }
 
+// Consecutive blocks grouped into the plan's batches (a batch: batch_s / block_s blocks); the
+// errors of Eq. 15's particle-weighted averages and of the time-averaged eps_f, per slot.
+void add_profile_errors(ProfileAverages& a, const std::vector<ProfileSums>& blocks, const BatchPlan& plan,
+                        double block_s) {
+  const std::size_t slots = a.layout.slots();
+  if (blocks.empty() || plan.batches < 2) return;
+  const auto per_batch = static_cast<std::size_t>(std::max(1.0, std::round(plan.batch_s / block_s)));
+  const std::size_t batches = std::min(plan.batches, blocks.size() / per_batch);
+  if (batches < 2) return;
+  a.batches = batches;
+  a.v_z_se_m_s.assign(slots, kNaN);
+  a.uz2_se.assign(slots, kNaN);
+  a.eps_f_se.assign(slots, kNaN);
+  std::vector<ProfileSums> batch_sums;
+  for (std::size_t b = 0; b < batches; ++b) {
+    batch_sums.emplace_back(slots);
+    for (std::size_t k = 0; k < per_batch; ++k) batch_sums.back().add(blocks[b * per_batch + k]);
+  }
+  std::vector<double> count(batches), vz(batches), uz2(batches), eps(batches), samples(batches);
+  for (std::size_t s = 0; s < slots; ++s) {
+    for (std::size_t b = 0; b < batches; ++b) {
+      count[b] = static_cast<double>(batch_sums[b].particle_count[s]);
+      vz[b] = batch_sums[b].sum_vz[s];
+      uz2[b] = batch_sums[b].sum_uz2[s];
+      eps[b] = batch_sums[b].sum_eps[s];
+      samples[b] = static_cast<double>(batch_sums[b].samples);
+    }
+    a.v_z_se_m_s[s] = ratio_of_batch_sums(vz, count).standard_error;
+    a.uz2_se[s] = ratio_of_batch_sums(uz2, count).standard_error;
+    a.eps_f_se[s] = ratio_of_batch_sums(eps, samples).standard_error;
+  }
+}
+
 }  // namespace
 
 RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const AnalyzeOptions& o) {
   RunAnalysis r;
   r.label = label;
+  r.case_name = label;
   r.run_dir = run_dir;
   const Config config = load_run_config(run_dir);
   if (!(config.gas.enabled && config.has_particles)) {
@@ -96,6 +131,8 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
   }
 
   std::optional<ProfileSums> sums;
+  std::vector<ProfileSums> blocks;  // the time blocks the sums are made of, for the batch means
+  double block_s = config.analysis.block_s;
   const fs::path online_file = run_dir / kProfilesFileName;
   if (o.source != ProfileSource::snapshots) {
     std::string why_not;
@@ -111,12 +148,15 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
         // The run was killed between final.h5 and the last profiles.h5 write.
         why_not = online_file.string() + " ends at " + number(last) + " s, before the run's output (" + number(end) + " s)";
       } else {
-        ProfileSums s = acc.window(r.from_s, r.to_s);
+        std::vector<ProfileSums> within = acc.blocks_within(r.from_s, r.to_s);
+        ProfileSums s = sum_of_blocks(within, layout.slots());
         if (s.samples == 0) {
           why_not = online_file.string() + " has no whole block of " + number(acc.block_s()) + " s in [" +
                     number(r.from_s) + ", " + number(r.to_s) + "] s";
         } else {
           sums = std::move(s);
+          blocks = std::move(within);
+          block_s = acc.block_s();
           r.profile_source = "profiles.h5";
           if (sums->time_first_s > r.from_s + acc.block_s()) {
             r.notes.push_back("profiles.h5 averages from " + number(sums->time_first_s) +
@@ -129,12 +169,14 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
     if (!sums) r.notes.push_back(why_not + "; averaging the snapshots instead");
   }
   if (!sums) {
-    ProfileSums s = profile_sums_from_snapshots(series, layout, r.from_s, r.to_s);
+    std::vector<ProfileSums> from_snapshots = profile_blocks_from_snapshots(series, layout, r.from_s, r.to_s, block_s);
+    ProfileSums s = sum_of_blocks(from_snapshots, layout.slots());
     if (s.samples == 0) {
       throw std::runtime_error(run_dir.string() + ": no snapshot in [" + number(r.from_s) + ", " + number(r.to_s) +
                                "] s (output.snapshot_interval too coarse for the window?)");
     }
     sums = std::move(s);
+    blocks = std::move(from_snapshots);
     r.profile_source = "snapshots";
   }
   r.profiles = average_profiles(layout, *sums);
@@ -145,8 +187,12 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
     r.has_timeseries = r.timeseries.has("time_s");
     if (r.has_timeseries) {
       const fs::path first = fs::exists(run_dir / "initial.h5") ? run_dir / "initial.h5" : series.front();
-      const double weight = buoyant_bed_weight_per_area(config, static_cast<std::size_t>(particle_count(first)));
-      r.bed = bed_diagnostics(r.timeseries, r.from_s, r.to_s, weight);
+      BedReference reference;
+      reference.bed_weight_per_area_pa = buoyant_bed_weight_per_area(config, static_cast<std::size_t>(particle_count(first)));
+      reference.gas_head_pa = gas_head_between_taps_pa(config);
+      reference.cross_section_m2 = config.box_m.x() * config.box_m.y();
+      reference.granule_s = block_s;
+      r.bed = bed_diagnostics(r.timeseries, r.from_s, r.to_s, reference);
       if (r.bed.has_pressure_drop && r.bed.pressure_drop_pa.samples < 16) {
         r.notes.push_back("only " + std::to_string(r.bed.pressure_drop_pa.samples) +
                           " time-series rows in the window: no dominant frequency");
@@ -154,6 +200,21 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
     }
   } else {
     r.notes.push_back("no timeseries.csv: no bed diagnostics");
+  }
+  if (!(r.bed.batches.batches > 0)) {
+    // No time series to take the autocorrelation time from: batches of one block each.
+    r.bed.batches = plan_batches(kNaN, static_cast<double>(blocks.size()) * block_s, block_s);
+  }
+  add_profile_errors(r.profiles, blocks, r.bed.batches, block_s);
+  if (r.bed.batches.shorter_than_wanted) {
+    r.notes.push_back("the window holds fewer than " + std::to_string(kMinimumBatches) + " batches of " +
+                      number(kBatchLengthInTau) + " autocorrelation times (" +
+                      number(r.bed.batches.autocorrelation_time_s) + " s): the standard errors may be too small");
+  }
+  r.axial = axial_solids_profile(series, grid, r.from_s, r.to_s, r.bed.batches);
+  if (r.axial.snapshots < 2 * kMinimumBatches) {
+    r.notes.push_back(std::to_string(r.axial.snapshots) + " snapshots in the window: the axial solids profile "
+                      "needs a finer output.snapshot_interval for a standard error");
   }
   return r;
 }
@@ -214,7 +275,7 @@ AnalysisOutputs write_analysis(const std::vector<RunAnalysis>& runs, const fs::p
   bool any_series = false;
   std::string stats = bed_diagnostics_csv_header();
   std::ostringstream series, spectrum;
-  series << std::setprecision(10) << "run,time_s,pressure_drop_pa,bed_height_m\n";
+  series << std::setprecision(10) << "run,time_s,bed_pressure_drop_pa,bed_height_m,max_layer_void_fraction_in_bed\n";
   spectrum << std::setprecision(8) << "run,frequency_hz,power_normalised\n";
   for (const auto& r : runs) {
     if (!r.has_timeseries) continue;
@@ -224,11 +285,14 @@ AnalysisOutputs write_analysis(const std::vector<RunAnalysis>& runs, const fs::p
     const std::vector<double> none(t.size(), std::numeric_limits<double>::quiet_NaN());
     const auto& dp = r.timeseries.has("pressure_drop_pa") ? r.timeseries.column("pressure_drop_pa") : none;
     const auto& h = r.timeseries.has("bed_height_m") ? r.timeseries.column("bed_height_m") : none;
+    const auto& slug = r.timeseries.has("max_layer_void_fraction_in_bed") ? r.timeseries.column("max_layer_void_fraction_in_bed") : none;
     for (std::size_t i = 0; i < t.size(); ++i) {
       series << r.label << "," << t[i] << ",";
-      if (std::isfinite(dp[i])) series << dp[i];
+      if (std::isfinite(dp[i])) series << dp[i] - r.bed.gas_head_pa;
       series << ",";
       if (std::isfinite(h[i])) series << h[i];
+      series << ",";
+      if (std::isfinite(slug[i])) series << slug[i];
       series << "\n";
     }
     const auto& ps = r.bed.pressure_drop_pa.spectrum;
@@ -237,6 +301,42 @@ AnalysisOutputs write_analysis(const std::vector<RunAnalysis>& runs, const fs::p
     for (std::size_t k = 0; k < ps.power.size(); ++k) {
       spectrum << r.label << "," << ps.frequency_hz[k] << "," << (peak > 0 ? ps.power[k] / peak : 0.0) << "\n";
     }
+  }
+  std::ostringstream regime, axial;
+  regime << std::setprecision(8) << "run,case,quantity,unit,value,standard_error,batches\n";
+  axial << std::setprecision(8) << "run,z_m,solids_fraction,standard_error,snapshots\n";
+  for (const auto& r : runs) {
+    auto row = [&](const std::string& quantity, const std::string& unit, const Estimate& e) {
+      regime << r.label << "," << r.case_name << "," << quantity << "," << unit << ",";
+      if (std::isfinite(e.value)) regime << e.value;
+      else regime << "nan";
+      regime << ",";
+      if (std::isfinite(e.standard_error)) regime << e.standard_error;
+      else regime << "nan";
+      regime << "," << e.batches << "\n";
+    };
+    if (r.has_timeseries) {
+      for (const auto& d : diagnostic_values(r.bed)) row(d.quantity, d.unit, d.estimate);
+    }
+    row("dense_solids_fraction", "1", r.axial.dense_solids_fraction);
+    row("half_solids_height", "m", r.axial.half_height_m);
+    for (std::size_t k = 0; k < r.axial.z_m.size(); ++k) {
+      axial << r.label << "," << r.axial.z_m[k] << "," << r.axial.solids_fraction[k] << ",";
+      if (std::isfinite(r.axial.standard_error[k])) axial << r.axial.standard_error[k];
+      else axial << "nan";
+      axial << "," << r.axial.snapshots << "\n";
+    }
+  }
+  write_text_file_atomically(out_dir / "regime.csv", regime.str());
+  write_text_file_atomically(out_dir / "axial_profile.csv", axial.str());
+  for (const char* f : {"regime.csv", "axial_profile.csv"}) out.files.push_back(out_dir / f);
+  const std::vector<CaseAnalysis> cases = pool_cases(runs);
+  const bool compare = cases.size() < runs.size() || cases.size() >= 2;
+  if (compare) {
+    write_text_file_atomically(out_dir / "cases_profiles.csv", cases_profiles_csv(cases));
+    write_text_file_atomically(out_dir / "cases_regime.csv", cases_regime_csv(cases));
+    write_text_file_atomically(out_dir / "comparison.csv", comparison_csv(cases));
+    for (const char* f : {"cases_profiles.csv", "cases_regime.csv", "comparison.csv"}) out.files.push_back(out_dir / f);
   }
   if (any_series) {
     write_text_file_atomically(out_dir / "bed_diagnostics.csv", stats);
@@ -252,10 +352,20 @@ AnalysisOutputs write_analysis(const std::vector<RunAnalysis>& runs, const fs::p
     out.warnings.push_back(warning);
     return out;  // the same reason would stop the next figure
   }
+  if (compare) {
+    warning = run_plot_script("plot_profiles.py", {(out_dir / "cases_profiles.csv").string(), "--out-dir",
+                                                   out_dir.string(), "--prefix", "cases_"});
+    if (warning.empty()) {
+      for (const char* f : {"cases_v_z.png", "cases_eps_f.png", "cases_orientation.png"}) out.files.push_back(out_dir / f);
+    } else {
+      out.warnings.push_back(warning);
+    }
+  }
   if (any_series) {
     warning = run_plot_script("plot_bed.py", {"--series", (out_dir / "bed_series.csv").string(), "--spectrum",
                                               (out_dir / "pressure_spectrum.csv").string(), "--stats",
-                                              (out_dir / "bed_diagnostics.csv").string(), "--out",
+                                              (out_dir / "bed_diagnostics.csv").string(), "--axial",
+                                              (out_dir / "axial_profile.csv").string(), "--out",
                                               (out_dir / "bed.png").string()});
     if (warning.empty()) out.files.push_back(out_dir / "bed.png");
     else out.warnings.push_back(warning);
@@ -267,18 +377,42 @@ void print_analysis_summary(std::ostream& os, const std::vector<RunAnalysis>& ru
   for (const auto& r : runs) {
     os << r.label << ": profiles from " << r.profile_source << ", " << r.profiles.samples << " samples in ["
        << r.profiles.time_first_s << ", " << r.profiles.time_last_s << "] s";
+    os << std::setprecision(4);
+    if (r.has_timeseries) {
+      os << "; " << r.bed.batches.batches << " batches of " << r.bed.batches.batch_s << " s (autocorrelation time "
+         << r.bed.batches.autocorrelation_time_s << " s)";
+    }
+    os << "\n";
     if (r.has_timeseries && r.bed.has_pressure_drop) {
       const auto& d = r.bed.pressure_drop_pa;
-      os << std::setprecision(4) << "; pressure drop " << d.mean << " +- " << d.std_dev << " Pa";
-      if (std::isfinite(r.bed.bed_weight_per_area_pa)) os << " (bed weight " << r.bed.bed_weight_per_area_pa << " Pa)";
-      if (std::isfinite(d.dominant_frequency_hz)) os << ", dominant frequency " << d.dominant_frequency_hz << " Hz";
+      os << "  bed pressure drop (measured minus the gas head " << r.bed.gas_head_pa << " Pa) " << d.mean << " +- "
+         << d.mean_estimate.standard_error << " Pa (std " << d.std_dev << " Pa)";
+      if (std::isfinite(r.bed.bed_weight_per_area_pa)) {
+        os << " = " << std::setprecision(3) << 100.0 * (d.mean / r.bed.bed_weight_per_area_pa - 1.0) << " +- "
+           << 100.0 * d.mean_estimate.standard_error / r.bed.bed_weight_per_area_pa << " % of the bed weight "
+           << std::setprecision(4) << r.bed.bed_weight_per_area_pa << " Pa";
+      }
+      os << "\n";
     }
     if (r.has_timeseries) {
-      os << std::setprecision(4) << "; bed height " << r.bed.bed_height_m.mean << " +- " << r.bed.bed_height_m.std_dev << " m";
+      os << "  bed height " << r.bed.bed_height_m.mean << " +- " << r.bed.bed_height_m.mean_estimate.standard_error << " m\n";
+      for (const auto& d : diagnostic_values(r.bed)) {
+        if (d.quantity.rfind("bed_", 0) == 0) continue;
+        os << "  " << d.quantity << " " << d.estimate.value;
+        if (std::isfinite(d.estimate.standard_error)) os << " +- " << d.estimate.standard_error;
+        os << " " << (d.unit == "1" ? "" : d.unit) << "\n";
+      }
     }
-    os << std::setprecision(6) << "\n";
+    if (std::isfinite(r.axial.half_height_m.value)) {
+      os << "  solids fraction falls to half its dense value " << r.axial.dense_solids_fraction.value << " at z = "
+         << r.axial.half_height_m.value << " +- " << r.axial.half_height_m.standard_error << " m (" << r.axial.snapshots
+         << " snapshots)\n";
+    }
+    os << std::setprecision(6);
     for (const auto& n : r.notes) os << "  note: " << n << "\n";
   }
+  const std::vector<CaseAnalysis> cases = pool_cases(runs);
+  if (cases.size() < runs.size() || cases.size() >= 2) print_comparison(os, cases);
 }
 
 }  // namespace fluidbed

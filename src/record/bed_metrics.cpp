@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace fluidbed {
@@ -35,6 +36,20 @@ BedMetrics bed_metrics(const ParticleState& p, const Spherocylinder& shape, cons
     m.outside_box += outside;
   }
   return m;
+}
+
+double largest_layer_void_fraction_below(const MacGrid& grid, const std::vector<double>& eps, double bed_height_m) {
+  double largest = std::numeric_limits<double>::quiet_NaN();
+  const double cells_per_layer = static_cast<double>(grid.nx) * static_cast<double>(grid.ny);
+  for (int k = 0; k < grid.nz && (k + 1) * grid.dz_m <= bed_height_m; ++k) {
+    double sum = 0.0;
+    for (int j = 0; j < grid.ny; ++j) {
+      for (int i = 0; i < grid.nx; ++i) sum += eps[grid.cell(i, j, k)];
+    }
+    const double mean = sum / cells_per_layer;
+    if (!(mean <= largest)) largest = mean;
+  }
+  return largest;
 }
 
 }  // namespace fluidbed

@@ -134,7 +134,7 @@ ProfileAverages average_profiles(const ProfileLayout& layout, const ProfileSums&
 
 std::string profiles_csv_header() {
   return "run,height_m,layer,x_index,x_m,x_over_width,v_z_m_s,eps_f,uz2_minus_third,particle_samples,time_samples,"
-         "time_from_s,time_to_s\n";
+         "time_from_s,time_to_s,v_z_se_m_s,eps_f_se,uz2_se,batches\n";
 }
 
 std::string profiles_csv_rows(const std::string& label, const ProfileAverages& a) {
@@ -160,7 +160,11 @@ std::string profiles_csv_rows(const std::string& label, const ProfileAverages& a
       value(a.time_first_s);
       os << ",";
       value(a.time_last_s);
-      os << "\n";
+      for (const auto* se : {&a.v_z_se_m_s, &a.eps_f_se, &a.uz2_se}) {
+        os << ",";
+        value(se->empty() ? std::numeric_limits<double>::quiet_NaN() : (*se)[s]);
+      }
+      os << "," << a.batches << "\n";
     }
   }
   return os.str();
@@ -189,14 +193,24 @@ void ProfileAccumulator::append_block(const Block& b) {
   blocks_.push_back(b);
 }
 
-ProfileSums ProfileAccumulator::window(double from_s, double to_s) const {
-  ProfileSums total(layout_.slots());
+std::vector<ProfileSums> ProfileAccumulator::blocks_within(double from_s, double to_s) const {
+  std::vector<ProfileSums> within;
   for (const Block& b : blocks_) {
     if (b.sums.samples == 0) continue;
     if (b.sums.time_first_s >= from_s - time_tolerance(from_s) && b.sums.time_last_s <= to_s + time_tolerance(to_s)) {
-      total.add(b.sums);
+      within.push_back(b.sums);
     }
   }
+  return within;
+}
+
+ProfileSums ProfileAccumulator::window(double from_s, double to_s) const {
+  return sum_of_blocks(blocks_within(from_s, to_s), layout_.slots());
+}
+
+ProfileSums sum_of_blocks(const std::vector<ProfileSums>& blocks, std::size_t slots) {
+  ProfileSums total(slots);
+  for (const ProfileSums& b : blocks) total.add(b);
   return total;
 }
 
@@ -345,27 +359,45 @@ MacGrid snapshot_gas_grid(const fs::path& snapshot) {
                  Vec3(static_cast<double>(nx) * dx, static_cast<double>(ny) * dy, static_cast<double>(nz) * dz));
 }
 
+double snapshot_time_s(const fs::path& snapshot) {
+  h5::Handle f = h5::open_file_read_only(snapshot);
+  return h5::read_double_attribute(f.id(), "time", snapshot.string());
+}
+
+std::vector<double> snapshot_void_fraction(const fs::path& snapshot, const MacGrid& g) {
+  const std::string file = snapshot.string();
+  h5::Handle f = h5::open_file_read_only(snapshot);
+  if (!h5::has_link(f.id(), "gas")) throw std::runtime_error(file + ": no gas fields (group /gas) for eps_f");
+  h5::Handle gas = h5::open_group(f.id(), "gas", file);
+  return h5::read_doubles(gas.id(), "void_fraction",
+                          {static_cast<hsize_t>(g.nz), static_cast<hsize_t>(g.ny), static_cast<hsize_t>(g.nx)}, file);
+}
+
+std::vector<ProfileSums> profile_blocks_from_snapshots(const std::vector<fs::path>& snapshots,
+                                                       const ProfileLayout& layout, double from_s, double to_s,
+                                                       double block_s) {
+  std::vector<ProfileSums> blocks;
+  std::int64_t current = std::numeric_limits<std::int64_t>::min();
+  for (const fs::path& path : snapshots) {
+    const double t = snapshot_time_s(path);
+    if (t < from_s - time_tolerance(from_s) || t > to_s + time_tolerance(to_s)) continue;
+    const std::vector<double> eps = snapshot_void_fraction(path, layout.grid);
+    const Snapshot snap = read_snapshot(path);
+    const auto index = std::isfinite(block_s) ? static_cast<std::int64_t>(std::floor(t / block_s + 1e-9)) : 0;
+    if (blocks.empty() || index != current) {
+      blocks.emplace_back(layout.slots());
+      current = index;
+    }
+    add_profile_sample(blocks.back(), layout, snap.particles, &eps, t);
+  }
+  return blocks;
+}
+
 ProfileSums profile_sums_from_snapshots(const std::vector<fs::path>& snapshots, const ProfileLayout& layout,
                                         double from_s, double to_s) {
-  ProfileSums sums(layout.slots());
-  const MacGrid& g = layout.grid;
-  for (const fs::path& path : snapshots) {
-    const std::string file = path.string();
-    double t = 0.0;
-    std::vector<double> eps;
-    {
-      h5::Handle f = h5::open_file_read_only(path);
-      t = h5::read_double_attribute(f.id(), "time", file);
-      if (t < from_s - time_tolerance(from_s) || t > to_s + time_tolerance(to_s)) continue;
-      if (!h5::has_link(f.id(), "gas")) throw std::runtime_error(file + ": no gas fields (group /gas) for eps_f");
-      h5::Handle gas = h5::open_group(f.id(), "gas", file);
-      eps = h5::read_doubles(gas.id(), "void_fraction",
-                             {static_cast<hsize_t>(g.nz), static_cast<hsize_t>(g.ny), static_cast<hsize_t>(g.nx)}, file);
-    }
-    const Snapshot snap = read_snapshot(path);
-    add_profile_sample(sums, layout, snap.particles, &eps, t);
-  }
-  return sums;
+  return sum_of_blocks(
+      profile_blocks_from_snapshots(snapshots, layout, from_s, to_s, std::numeric_limits<double>::infinity()),
+      layout.slots());
 }
 
 }  // namespace fluidbed

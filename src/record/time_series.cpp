@@ -1,5 +1,6 @@
 #include "fluidbed/record/time_series.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "fluidbed/io/atomic_file.hpp"
@@ -28,6 +29,12 @@ void TimeSeries::add(const TimeSeriesRow& r) {
   } else {
     row << ",,,";
   }
+  if (with_gas_) {
+    row << ",";
+    if (r.largest_layer_void_fraction_in_bed && std::isfinite(*r.largest_layer_void_fraction_in_bed)) {
+      row << *r.largest_layer_void_fraction_in_bed;
+    }
+  }
   rows_ += row.str() + "\n";
 }
 
@@ -38,6 +45,7 @@ void TimeSeries::write(const std::filesystem::path& file) const {
               "gas_kinetic_energy_J";
   }
   header += ",wall_force_z_N,side_wall_force_z_N,particle_momentum_z_kg_m_s";
+  if (with_gas_) header += ",max_layer_void_fraction_in_bed";
   write_text_file_atomically(file, header + "\n" + rows_);
 }
 

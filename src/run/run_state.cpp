@@ -73,6 +73,10 @@ TimeSeriesRow RunState::series_row() {
                                          shape.mass() * velocity_z_sum};
   }
   if (gas) row.gas = GasSeriesValues{gas->inlet_velocity(), last_gas_step, gas_kinetic_energy_J()};
+  if (gas && has_particles()) {
+    row.largest_layer_void_fraction_in_bed =
+        largest_layer_void_fraction_below(gas->grid(), gas->void_fraction(), row.particles->bed_height_m);
+  }
   return row;
 }
 

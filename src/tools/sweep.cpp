@@ -95,6 +95,7 @@ SweepSpec load_sweep(const fs::path& file) {
       if (!valid_name(run.name)) r.fail("name", "\"" + run.name + "\": use letters, digits, _ - . (it names a folder)");
       if (!names.insert(run.name).second) r.fail("name", "\"" + run.name + "\" is used twice");
       run.label = r.string("label", run.name);
+      run.case_name = r.string("case", run.label);
       if (r.has("override")) {
         (void)r.child("override");
         run.override = runs[i]["override"];
@@ -273,6 +274,7 @@ int run_sweep(SweepSpec spec, const SweepOptions& o) {
     const SweepRun& run = spec.runs[i];
     if (std::find(failed.begin(), failed.end(), run.name) != failed.end()) continue;
     analyses.push_back(analyze_run(run_folder(spec, run), run.label, ao));
+    analyses.back().case_name = run.case_name;
   }
   if (analyses.empty()) {
     if (log) *log << "sweep: no finished run to analyse\n";

@@ -70,6 +70,10 @@ struct GasPersistentState {
   int clamped_cells = 0;
 };
 
+// The heights between which GasStepDiagnostics::pressure_drop_pa is taken, m: the configured
+// taps, or the centres of the lowest and highest cell layers.
+std::array<double, 2> pressure_drop_taps_m(const GasConfig& config, const MacGrid& grid);
+
 class GasSolver {
  public:
   // box_m: the domain [0,Lx]x[0,Ly]x[0,Lz]; gravity_m_s2: usually (0,0,-9.81).

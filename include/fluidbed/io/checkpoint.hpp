@@ -15,7 +15,7 @@
 namespace fluidbed {
 
 inline constexpr const char* kCheckpointFormat = "fluidbed-checkpoint";
-inline constexpr int kCheckpointFormatVersion = 2;  // 2: wall forces in the DEM state, time series with their columns
+inline constexpr int kCheckpointFormatVersion = 3;  // 2: wall forces in the DEM state; 3: the time series' slug-indicator column
 // The run folder's checkpoint, replaced by each newer one.
 inline constexpr const char* kCheckpointFileName = "checkpoint.h5";
 

@@ -1,12 +1,15 @@
 #pragma once
-// Whole-bed diagnostics from a run's timeseries.csv: mean, standard deviation, range and dominant
-// frequency of the gas pressure drop and of the bed height over a time window.
+// Whole-bed diagnostics from a run's timeseries.csv over a time window: mean, standard deviation,
+// range and dominant frequency of the bed's pressure drop and of the bed height, each with its
+// batch-means standard error; the regime measures (relative pressure fluctuation, sharpness of the
+// spectral peak, slug fraction), the walls' share of the bed weight and the bed's momentum balance.
 #include <filesystem>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "fluidbed/post/spectrum.hpp"
+#include "fluidbed/post/statistics.hpp"
 #include "fluidbed/run/config.hpp"
 
 namespace fluidbed {
@@ -30,27 +33,66 @@ struct SeriesStats {
   double max = std::numeric_limits<double>::quiet_NaN();
   double dominant_frequency_hz = std::numeric_limits<double>::quiet_NaN();  // NaN with fewer than 16 samples
   PowerSpectrum spectrum;
+  // Standard errors (batch means, see BedDiagnostics::batches). The frequency's batches are at
+  // least four periods long (a shorter one cannot resolve the peak), so there may be fewer.
+  Estimate mean_estimate, std_estimate, frequency_estimate;
+  // Sharpness of the spectral peak: f / (full width at half maximum). A Hann window of length T
+  // cannot give a width below about 1.44 / T, so the largest measurable value is about f T / 1.44.
+  double peak_quality_factor = std::numeric_limits<double>::quiet_NaN();
+  double peak_quality_limit = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Statistics of value(t) over samples with from_s <= t <= to_s (NaN values skipped). A series
 // with uneven sampling is interpolated linearly onto its median interval for the spectrum.
+// With a plan, the standard errors over its batches (batch b: t in [t0 + b L, t0 + (b+1) L)).
 SeriesStats series_stats(const std::vector<double>& time_s, const std::vector<double>& value, double from_s,
-                         double to_s);
+                         double to_s, const BatchPlan* plan = nullptr);
+
+// What the diagnostics compare with. The pressure field includes the gas head rho_f |g| z, so the
+// bed's own pressure drop is the measured one minus rho_f |g| (z_high - z_low) of the taps; that is
+// what is set beside the buoyant weight (docs/analysis.md, "Bed diagnostics").
+struct BedReference {
+  double bed_weight_per_area_pa = std::numeric_limits<double>::quiet_NaN();  // buoyant, N m |g| (1 - rho_f/rho_p) / A
+  double gas_head_pa = 0.0;                                                 // rho_f |g| (z_high - z_low)
+  double cross_section_m2 = std::numeric_limits<double>::quiet_NaN();
+  double granule_s = 0.5;  // batch lengths are whole multiples of it (the online profiles' time block)
+};
+
+// A run counts as slugging while a cell layer below the bed surface is this empty across the
+// whole cross-section (timeseries column max_layer_void_fraction_in_bed).
+inline constexpr double kSlugVoidFraction = 0.8;
 
 struct BedDiagnostics {
   bool has_pressure_drop = false;
-  SeriesStats pressure_drop_pa;
+  SeriesStats pressure_drop_pa;  // the bed's: measured minus the gas head between the taps
   SeriesStats bed_height_m;
   double bed_weight_per_area_pa = std::numeric_limits<double>::quiet_NaN();
+  double gas_head_pa = 0.0;
+  BatchPlan batches;  // from the larger autocorrelation time of the pressure drop and the bed height
+  Estimate relative_fluctuation;  // std / mean of the bed's pressure drop
+  Estimate slug_fraction;         // share of the rows with max_layer_void_fraction_in_bed > kSlugVoidFraction
+  Estimate side_wall_share;       // side walls' vertical force / buoyant weight (friction carrying the bed)
+  Estimate floor_share;           // the floor's
+  // Time mean of ((Δp_bed A + F_walls,z) - dP_z/dt) / W - 1: zero when the bed's vertical
+  // momentum balance closes (P_z: the particles' momentum; W: the buoyant weight).
+  Estimate momentum_balance_residual;
 };
 
-// timeseries: a run's timeseries.csv. weight: buoyant bed weight per area (NaN if unknown).
-BedDiagnostics bed_diagnostics(const CsvTable& timeseries, double from_s, double to_s, double bed_weight_per_area_pa);
+BedDiagnostics bed_diagnostics(const CsvTable& timeseries, double from_s, double to_s, const BedReference& reference);
 
 // N m |g| (1 - rho_f / rho_p) / (Lx Ly): what the pressure drop of a fluidized bed carries.
 double buoyant_bed_weight_per_area(const Config& config, std::size_t particle_count);
+// rho_f |g| (z_high - z_low) between the pressure-drop taps; 0 without gas.
+double gas_head_between_taps_pa(const Config& config);
 
 std::string bed_diagnostics_csv_header();
 std::string bed_diagnostics_csv_rows(const std::string& label, const BedDiagnostics& d);
+
+// Every scalar diagnostic with its standard error, one row each (regime.csv; what the cases pool).
+struct DiagnosticValue {
+  std::string quantity, unit;
+  Estimate estimate;
+};
+std::vector<DiagnosticValue> diagnostic_values(const BedDiagnostics& d);
 
 }  // namespace fluidbed

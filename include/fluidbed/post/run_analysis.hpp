@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fluidbed/post/axial_profile.hpp"
 #include "fluidbed/post/bed_diagnostics.hpp"
 #include "fluidbed/record/profiles.hpp"
 #include "fluidbed/run/config.hpp"
@@ -25,6 +26,7 @@ struct AnalyzeOptions {
 
 struct RunAnalysis {
   std::string label;
+  std::string case_name;  // runs of one case (e.g. other bed seeds) are pooled for the seed-to-seed spread
   std::filesystem::path run_dir;
   double from_s = 0.0, to_s = 0.0;  // requested window (to: the run's end if not given)
   ProfileAverages profiles;
@@ -32,6 +34,7 @@ struct RunAnalysis {
   bool has_timeseries = false;
   CsvTable timeseries;
   BedDiagnostics bed;
+  AxialProfile axial;  // from the snapshots in the window
   std::vector<std::string> notes;  // why a source was chosen, what was left out
 };
 

@@ -1,5 +1,8 @@
 #pragma once
 // Whole-bed numbers for reports: height, packing, containment.
+#include <vector>
+
+#include "fluidbed/cfd/mac_grid.hpp"
 #include "fluidbed/dem/particle_state.hpp"
 
 namespace fluidbed {
@@ -14,5 +17,12 @@ struct BedMetrics {
 // Robust to a few particles bouncing above the bed, unlike the maximum.
 double bed_height(const ParticleState& p, const Spherocylinder& shape);
 BedMetrics bed_metrics(const ParticleState& p, const Spherocylinder& shape, const Vec3& box_m);
+
+// The slug indicator: the largest cross-section mean void fraction among the cell layers that lie
+// wholly below the bed height. A void that spans the column's cross-section under a plug of rods
+// (a slug) drives it towards 1; bubbles narrower than the column leave it near the dense bed's
+// value. NaN when no layer lies below the bed height. void_fraction: per cell, MacGrid index.
+double largest_layer_void_fraction_below(const MacGrid& grid, const std::vector<double>& void_fraction,
+                                         double bed_height_m);
 
 }  // namespace fluidbed

@@ -63,6 +63,10 @@ struct ProfileAverages {
   std::vector<std::int64_t> particle_samples;
   std::int64_t samples = 0;
   double time_first_s = 0.0, time_last_s = 0.0;
+  // Standard errors of the three averages (batch means over time blocks, post/statistics.hpp);
+  // empty when not computed, NaN where unknown. batches: how many they come from.
+  std::vector<double> v_z_se_m_s, uz2_se, eps_f_se;
+  std::size_t batches = 0;
 };
 
 ProfileAverages average_profiles(const ProfileLayout& layout, const ProfileSums& sums);
@@ -89,7 +93,9 @@ class ProfileAccumulator {
   const std::vector<Block>& blocks() const { return blocks_; }
   void append_block(const Block& b);  // blocks must come in time order (a restart's carried-over sums)
 
-  // Sum of the blocks whose samples all lie in [from_s, to_s]; blocks cut by an edge are left out.
+  // The blocks whose samples all lie in [from_s, to_s], in time order; blocks cut by an edge are
+  // left out. window(): their sum.
+  std::vector<ProfileSums> blocks_within(double from_s, double to_s) const;
   ProfileSums window(double from_s, double to_s) const;
 
   void write(const std::filesystem::path& file) const;           // atomically, as HDF5
@@ -110,9 +116,20 @@ inline constexpr int kProfilesFormatVersion = 1;
 // prepared state at t = 0, is not part of the statistics).
 std::vector<std::filesystem::path> run_snapshot_series(const std::filesystem::path& run_dir);
 
-// The same sums from snapshots whose time lies in [from_s, to_s].
+// The same sums from snapshots whose time lies in [from_s, to_s]: all of them, or per time block
+// [b block_s, (b+1) block_s) as the online accumulator keeps them (blocks with no snapshot are
+// left out; edge blocks hold the snapshots inside the window).
 ProfileSums profile_sums_from_snapshots(const std::vector<std::filesystem::path>& snapshots,
                                         const ProfileLayout& layout, double from_s, double to_s);
+std::vector<ProfileSums> profile_blocks_from_snapshots(const std::vector<std::filesystem::path>& snapshots,
+                                                       const ProfileLayout& layout, double from_s, double to_s,
+                                                       double block_s);
+ProfileSums sum_of_blocks(const std::vector<ProfileSums>& blocks, std::size_t slots);
+
+// A snapshot's time attribute, and its gas void fraction per cell (MacGrid index; the grid must
+// be the snapshot's). Both throw std::runtime_error naming the file.
+double snapshot_time_s(const std::filesystem::path& snapshot);
+std::vector<double> snapshot_void_fraction(const std::filesystem::path& snapshot, const MacGrid& grid);
 
 // The gas grid of a snapshot (from the /gas group's attributes); throws if it has no gas.
 MacGrid snapshot_gas_grid(const std::filesystem::path& snapshot);

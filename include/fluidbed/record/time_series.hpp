@@ -29,6 +29,8 @@ struct TimeSeriesRow {
   double time_s = 0.0;
   std::optional<ParticleSeriesValues> particles;  // empty columns in gas-only runs
   std::optional<GasSeriesValues> gas;             // no gas columns in DEM-only runs
+  // Coupled runs: largest_layer_void_fraction_below(the bed height), bed_metrics.hpp.
+  std::optional<double> largest_layer_void_fraction_in_bed;
 };
 
 class TimeSeries {

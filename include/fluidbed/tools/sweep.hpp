@@ -16,6 +16,7 @@ namespace fluidbed {
 struct SweepRun {
   std::string name;   // folder name under the sweep's output dir
   std::string label;  // legend text (default: name)
+  std::string case_name;  // runs of one case differ only in what the case allows, e.g. the bed seed (default: label)
   nlohmann::json override = nlohmann::json::object();
 };
 

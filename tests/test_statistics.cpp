@@ -1,0 +1,166 @@
+// Uncertainty of time averages (post/statistics, issue #13): the autocorrelation time and the
+// batch-means error against an AR(1) process whose values are known in closed form; the ratio
+// estimator, the pooling of seeds and the significance rule on numbers worked by hand; the bed's
+// momentum balance, wall shares and slug fraction on a synthetic time series that closes exactly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <random>
+
+#include "fluidbed/post/axial_profile.hpp"
+#include "fluidbed/post/bed_diagnostics.hpp"
+#include "fluidbed/post/statistics.hpp"
+#include "fluidbed/record/bed_metrics.hpp"
+
+using namespace fluidbed;
+namespace fs = std::filesystem;
+
+namespace {
+
+// x_{n+1} = phi x_n + e_n, e ~ N(0, 1): variance 1 / (1 - phi^2), integrated autocorrelation time
+// (1 + phi) / (2 (1 - phi)) samples.
+std::vector<double> ar1(double phi, std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> e(0.0, 1.0);
+  std::vector<double> x(n);
+  double v = e(rng) / std::sqrt(1.0 - phi * phi);
+  for (auto& xi : x) {
+    xi = v;
+    v = phi * v + e(rng);
+  }
+  return x;
+}
+
+}  // namespace
+
+TEST(Statistics, AutocorrelationTimeOfAnAr1ProcessIsTheClosedForm) {
+  const double phi = 0.9, dt = 1e-3;
+  const double expected = (1.0 + phi) / (2.0 * (1.0 - phi)) * dt;  // 9.5 samples
+  // 200 000 samples: the windowed estimator's relative noise is about sqrt(2 (2M + 1) / N) ~ 3 %.
+  EXPECT_NEAR(integrated_autocorrelation_time(ar1(phi, 200000, 7), dt) / expected, 1.0, 0.1);
+  // White noise: half a sample (tau counts the sample itself as 1/2).
+  EXPECT_NEAR(integrated_autocorrelation_time(ar1(0.0, 200000, 8), dt) / (0.5 * dt), 1.0, 0.1);
+  EXPECT_TRUE(std::isnan(integrated_autocorrelation_time(std::vector<double>(100, 3.0), dt)));
+}
+
+TEST(Statistics, BatchMeansErrorOfAnAr1MeanIsTheClosedForm) {
+  const double phi = 0.9;
+  const std::size_t n = 400000, batch = 500;  // batches of ~50 tau: their correlation ~ 2 %
+  const auto x = ar1(phi, n, 11);
+  std::vector<double> means;
+  for (std::size_t b = 0; b + batch <= n; b += batch) {
+    double s = 0.0;
+    for (std::size_t i = b; i < b + batch; ++i) s += x[i];
+    means.push_back(s / static_cast<double>(batch));
+  }
+  const Estimate e = mean_of_batches(means);
+  const double variance = 1.0 / (1.0 - phi * phi), tau = (1.0 + phi) / (2.0 * (1.0 - phi));
+  const double expected = std::sqrt(2.0 * tau * variance / static_cast<double>(n));
+  // 800 batches: the error's own relative noise is 1 / sqrt(2 B) = 2.5 %; 4 sigma plus the bias.
+  EXPECT_NEAR(e.standard_error / expected, 1.0, 0.12);
+  EXPECT_EQ(e.batches, n / batch);
+}
+
+TEST(Statistics, BatchPlanTakesFiveAutocorrelationTimesInWholeBlocks) {
+  BatchPlan p = plan_batches(0.15, 13.0, 0.5);  // 5 tau = 0.75 s -> two blocks
+  EXPECT_DOUBLE_EQ(p.batch_s, 1.0);
+  EXPECT_EQ(p.batches, 13u);
+  EXPECT_FALSE(p.shorter_than_wanted);
+  p = plan_batches(1.0, 3.0, 0.5);  // 5 s wanted, but at least four batches: 0.5 s
+  EXPECT_DOUBLE_EQ(p.batch_s, 0.5);
+  EXPECT_EQ(p.batches, 6u);
+  EXPECT_TRUE(p.shorter_than_wanted);
+  EXPECT_EQ(plan_batches(0.01, 0.3, 0.5).batches, 0u);  // shorter than one block
+}
+
+TEST(Statistics, RatioEstimatorReducesToTheMeanWithEqualDenominators) {
+  const std::vector<double> num = {2.0, 4.0, 9.0, 5.0}, den = {2.0, 2.0, 2.0, 2.0};
+  const Estimate r = ratio_of_batch_sums(num, den);
+  const Estimate m = mean_of_batches({1.0, 2.0, 4.5, 2.5});
+  EXPECT_DOUBLE_EQ(r.value, 2.5);
+  EXPECT_NEAR(r.standard_error, m.standard_error, 1e-15);
+  // Particle weighting: a batch with many particles pulls the mean towards its value.
+  const Estimate w = ratio_of_batch_sums({10.0, 1.0}, {10.0, 1.0 / 3.0});
+  EXPECT_NEAR(w.value, 11.0 / (10.0 + 1.0 / 3.0), 1e-15);
+}
+
+TEST(Statistics, PoolingSeedsAddsTheirSpreadAndTheRuleNeedsTwoErrors) {
+  const CaseEstimate c = pool_runs({Estimate{1.0, 0.1, 6}, Estimate{3.0, 0.1, 6}});
+  EXPECT_DOUBLE_EQ(c.mean, 2.0);
+  EXPECT_NEAR(c.within_run_standard_error, std::sqrt(0.02) / 2.0, 1e-15);
+  EXPECT_NEAR(c.seed_spread, std::sqrt(2.0), 1e-15);
+  EXPECT_NEAR(c.standard_error, std::sqrt(0.02 / 4.0 + 2.0 / 2.0), 1e-15);
+  // One run: its own error only.
+  const CaseEstimate one = pool_runs({Estimate{5.0, 0.2, 6}});
+  EXPECT_NEAR(one.standard_error, 0.2, 1e-15);
+  EXPECT_TRUE(std::isnan(one.seed_spread));
+  // 5 +- 0.2 vs 2 +- 1.0025: 3 > 2 sqrt(0.04 + 1.005) = 2.04 -> real; vs 4.5 +- 0.2: 0.5 < 0.566 -> not.
+  EXPECT_TRUE(compare_cases(one, c).significant);
+  EXPECT_FALSE(compare_cases(one, pool_runs({Estimate{4.5, 0.2, 6}})).significant);
+  EXPECT_FALSE(compare_cases(one, pool_runs({Estimate{4.5, kNaN, 1}})).significant);  // unknown error
+}
+
+TEST(BedDiagnostics, MomentumBalanceWallSharesAndSlugFractionOfASeriesThatCloses) {
+  // A bed of weight W = 10 N over A = 0.01 m^2 (1000 Pa). Over the window the floor carries 5 %,
+  // the side walls 10 % (friction), the pressure drop the rest plus what accelerates the bed:
+  // P_z rises at 0.2 N, so support = W + 0.2 N. One row in four has a wall-spanning void.
+  const fs::path dir = fs::temp_directory_path() / "fluidbed_statistics_balance";
+  fs::create_directories(dir);
+  const double weight = 10.0, area = 0.01, head = 5.886;
+  {
+    std::ofstream out(dir / "timeseries.csv");
+    out << std::setprecision(15)
+        << "time_s,bed_height_m,pressure_drop_pa,wall_force_z_N,side_wall_force_z_N,particle_momentum_z_kg_m_s,"
+           "max_layer_void_fraction_in_bed\n";
+    for (int i = 0; i <= 4000; ++i) {
+      const double t = 1e-3 * i;
+      const double wobble = 50.0 * std::sin(2.0 * std::acos(-1.0) * 3.0 * t);  // the pressure oscillates, the walls follow
+      const double side = 1.0 - wobble * area, floor = 0.5;
+      const double dp_bed = (weight + 0.2 - side - floor) / area;
+      out << t << "," << 0.15 << "," << dp_bed + head << "," << side + floor << "," << side << "," << 0.2 * t << ","
+          << (i % 4 == 0 ? 0.9 : 0.5) << "\n";
+    }
+  }
+  BedReference ref;
+  ref.bed_weight_per_area_pa = weight / area;
+  ref.gas_head_pa = head;
+  ref.cross_section_m2 = area;
+  const BedDiagnostics d = bed_diagnostics(read_csv_table(dir / "timeseries.csv"), 1.0, 4.0, ref);
+  EXPECT_NEAR(d.momentum_balance_residual.value, 0.0, 1e-9);
+  EXPECT_NEAR(d.side_wall_share.value, 0.1, 1e-4);  // whole periods of the wobble: 9 in 3 s
+  EXPECT_NEAR(d.floor_share.value, 0.05, 1e-12);
+  EXPECT_NEAR(d.slug_fraction.value, 0.25, 1e-3);
+  EXPECT_NEAR(d.pressure_drop_pa.mean, (weight + 0.2 - 1.5) / area, 1e-3);
+  EXPECT_NEAR(d.pressure_drop_pa.dominant_frequency_hz, 3.0, 0.05);
+  EXPECT_GE(d.batches.batches, kMinimumBatches);
+  EXPECT_TRUE(std::isfinite(d.pressure_drop_pa.mean_estimate.standard_error));
+  // A pure sine sampled over whole periods per batch has no batch-to-batch spread in its mean.
+  EXPECT_LT(d.pressure_drop_pa.mean_estimate.standard_error, 5.0);
+  fs::remove_all(dir);
+}
+
+TEST(RegimeMeasures, SlugIndicatorSeesOnlyLayersBelowTheBed) {
+  const MacGrid g(2, 2, 4, Vec3(0.02, 0.02, 0.04));  // 1 cm layers
+  std::vector<double> eps(g.cell_count(), 0.4);
+  for (int j = 0; j < 2; ++j) {
+    for (int i = 0; i < 2; ++i) {
+      eps[g.cell(i, j, 1)] = 0.9;  // a void across the column in layer 1
+      eps[g.cell(i, j, 3)] = 1.0;  // freeboard
+    }
+  }
+  eps[g.cell(0, 0, 2)] = 0.8;  // a bubble narrower than the column
+  EXPECT_NEAR(largest_layer_void_fraction_below(g, eps, 0.03), 0.9, 1e-15);
+  EXPECT_NEAR(largest_layer_void_fraction_below(g, eps, 0.015), 0.4, 1e-15);  // layer 1 reaches above the bed
+  EXPECT_TRUE(std::isnan(largest_layer_void_fraction_below(g, eps, 0.005)));
+  EXPECT_NEAR(largest_layer_void_fraction_below(g, eps, 0.04), 1.0, 1e-15);
+}
+
+TEST(RegimeMeasures, HalfHeightInterpolatesAboveTheDenseMaximum) {
+  const std::vector<double> z = {0.005, 0.015, 0.025, 0.035, 0.045};
+  const std::vector<double> f = {0.3, 0.5, 0.45, 0.2, 0.0};  // peak 0.5 at 0.015 m; half 0.25
+  EXPECT_NEAR(height_where_profile_falls_to(z, f, 0.25), 0.025 + 0.01 * (0.45 - 0.25) / (0.45 - 0.2), 1e-15);
+  EXPECT_TRUE(std::isnan(height_where_profile_falls_to(z, {0.1, 0.2, 0.3, 0.4, 0.5}, 0.25)));
+}
