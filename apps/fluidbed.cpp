@@ -398,6 +398,7 @@ int usage_error(const std::string& message) { return report_error(message, 2); }
 }  // namespace
 
 int main(int argc, char** argv) {
+  fluidbed::apply_default_openmp_wait_policy(argv);
   CLI::App app{"fluidbed: CFD-DEM simulation of dense gas-fluidized beds of spherocylinders"};
   app.set_version_flag("--version", std::string(fluidbed::kVersion) + " (" + fluidbed::kGitCommit + ")");
   app.require_subcommand(1);

@@ -266,6 +266,26 @@ TEST_F(InputHardeningCli, HugeThreadCountIsAnErrorNotACrash) {
 }
 
 // Row 2: more threads than the hardware has: a warning naming the count, and the run goes on.
+// Beside other busy processes, spinning barrier waits made a 2-thread run 20x slower than one
+// thread: fluidbed's threads sleep at barriers unless the user chose a wait policy.
+TEST_F(InputHardeningCli, ThreadsSleepAtBarriersUnlessTheUserChoseAWaitPolicy) {
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT") || std::getenv("FLUIDBED_WAIT_POLICY_SET")) {
+    GTEST_SKIP() << "the test environment sets a wait policy already";
+  }
+  // libgomp prints its settings at load (OMP_DISPLAY_ENV); the last print is the one the run uses.
+  auto last_spin_count = [](const std::string& err) {
+    const auto at = err.rfind("GOMP_SPINCOUNT = '");
+    return at == std::string::npos ? std::string("none") : err.substr(at + 18, err.find('\'', at + 18) - at - 18);
+  };
+  const CliOutcome chosen_by_us = run_cli({"--version"}, dir_, 30.0, {"OMP_DISPLAY_ENV=verbose"});
+  EXPECT_EQ(chosen_by_us.exit_code, 0) << chosen_by_us.err;
+  EXPECT_EQ(last_spin_count(chosen_by_us.err), "0") << chosen_by_us.err;
+  const CliOutcome chosen_by_user = run_cli({"--version"}, dir_, 30.0, {"OMP_DISPLAY_ENV=verbose", "OMP_WAIT_POLICY=active"});
+  EXPECT_NE(chosen_by_user.err.find("OMP_WAIT_POLICY = 'ACTIVE'"), std::string::npos) << chosen_by_user.err;
+  const CliOutcome spin_count = run_cli({"--version"}, dir_, 30.0, {"OMP_DISPLAY_ENV=verbose", "GOMP_SPINCOUNT=1234"});
+  EXPECT_EQ(last_spin_count(spin_count.err), "1234") << spin_count.err;
+}
+
 TEST_F(InputHardeningCli, MoreThreadsThanHardwareThreadsWarns) {
   const int hardware = hardware_threads();
   const CliOutcome r =

@@ -114,7 +114,7 @@ TEST(BedDiagnostics, MomentumBalanceWallSharesAndSlugFractionOfASeriesThatCloses
     std::ofstream out(dir / "timeseries.csv");
     out << std::setprecision(15)
         << "time_s,bed_height_m,pressure_drop_pa,wall_force_z_N,side_wall_force_z_N,particle_momentum_z_kg_m_s,"
-           "max_layer_void_fraction_in_bed\n";
+           "max_layer_void_fraction_under_plug\n";
     for (int i = 0; i <= 4000; ++i) {
       const double t = 1e-3 * i;
       const double wobble = 50.0 * std::sin(2.0 * std::acos(-1.0) * 3.0 * t);  // the pressure oscillates, the walls follow
@@ -142,20 +142,40 @@ TEST(BedDiagnostics, MomentumBalanceWallSharesAndSlugFractionOfASeriesThatCloses
   fs::remove_all(dir);
 }
 
-TEST(RegimeMeasures, SlugIndicatorSeesOnlyLayersBelowTheBed) {
-  const MacGrid g(2, 2, 4, Vec3(0.02, 0.02, 0.04));  // 1 cm layers
-  std::vector<double> eps(g.cell_count(), 0.4);
-  for (int j = 0; j < 2; ++j) {
-    for (int i = 0; i < 2; ++i) {
-      eps[g.cell(i, j, 1)] = 0.9;  // a void across the column in layer 1
-      eps[g.cell(i, j, 3)] = 1.0;  // freeboard
+TEST(RegimeMeasures, SlugIndicatorSeesOnlyVoidsUnderAPlug) {
+  const MacGrid g(2, 2, 6, Vec3(0.02, 0.02, 0.06));  // 1 cm layers
+  auto layer = [&](std::vector<double>& eps, int k, double value) {
+    for (int j = 0; j < 2; ++j) {
+      for (int i = 0; i < 2; ++i) eps[g.cell(i, j, k)] = value;
     }
-  }
-  eps[g.cell(0, 0, 2)] = 0.8;  // a bubble narrower than the column
-  EXPECT_NEAR(largest_layer_void_fraction_below(g, eps, 0.03), 0.9, 1e-15);
-  EXPECT_NEAR(largest_layer_void_fraction_below(g, eps, 0.015), 0.4, 1e-15);  // layer 1 reaches above the bed
-  EXPECT_TRUE(std::isnan(largest_layer_void_fraction_below(g, eps, 0.005)));
-  EXPECT_NEAR(largest_layer_void_fraction_below(g, eps, 0.04), 1.0, 1e-15);
+  };
+  // Dense bed, a wall-spanning void in layer 1, a plug in layer 2, a dilute top, freeboard.
+  std::vector<double> slug(g.cell_count(), 0.45);
+  layer(slug, 1, 0.9);
+  layer(slug, 3, 0.85);
+  layer(slug, 4, 1.0);
+  layer(slug, 5, 1.0);
+  EXPECT_NEAR(largest_layer_void_fraction_under_a_plug(g, slug), 0.9, 1e-15);
+  // A dense bed with a dilute top (layer 3): the top does not count. Without the plug over the
+  // void of the first bed, nothing lies under a plug (NaN: not slugging).
+  std::vector<double> bubbling(g.cell_count(), 0.45);
+  layer(bubbling, 3, 0.85);
+  layer(bubbling, 4, 1.0);
+  layer(bubbling, 5, 1.0);
+  EXPECT_NEAR(largest_layer_void_fraction_under_a_plug(g, bubbling), 0.45, 1e-15);
+  std::vector<double> unplugged = slug;
+  layer(unplugged, 2, 0.82);
+  EXPECT_TRUE(std::isnan(largest_layer_void_fraction_under_a_plug(g, unplugged)));
+  // A bubble narrower than the column under the plug: one cell of four at 0.95.
+  std::vector<double> bubble(g.cell_count(), 0.45);
+  bubble[g.cell(0, 0, 1)] = 0.95;
+  layer(bubble, 4, 1.0);
+  layer(bubble, 5, 1.0);
+  EXPECT_NEAR(largest_layer_void_fraction_under_a_plug(g, bubble), 0.25 * 0.95 + 0.75 * 0.45, 1e-15);
+  // No dense layer above the bottom: nothing is under a plug.
+  std::vector<double> empty(g.cell_count(), 1.0);
+  layer(empty, 0, 0.45);
+  EXPECT_TRUE(std::isnan(largest_layer_void_fraction_under_a_plug(g, empty)));
 }
 
 TEST(RegimeMeasures, HalfHeightInterpolatesAboveTheDenseMaximum) {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "fluidbed/cfd/gas_solver.hpp"
+#include "fluidbed/record/time_series.hpp"
 
 namespace fluidbed {
 
@@ -203,6 +204,15 @@ SeriesStats series_stats(const std::vector<double>& time_s, const std::vector<do
   return s;
 }
 
+Estimate slug_fraction(const std::vector<double>& time_s, const std::vector<double>& indicator, double from_s,
+                       double to_s, const BatchPlan& plan) {
+  std::vector<double> slugging, t, v;
+  for (double e : indicator) slugging.push_back(e > kSlugVoidFraction ? 1.0 : 0.0);
+  select_window(time_s, slugging, from_s, to_s, t, v);
+  return batch_estimate(t, v, plan.batch_s, plan.batches,
+                        [](const std::vector<double>&, const std::vector<double>& x) { return mean_of(x); });
+}
+
 BedDiagnostics bed_diagnostics(const CsvTable& ts, double from_s, double to_s, const BedReference& ref) {
   BedDiagnostics d;
   d.bed_weight_per_area_pa = ref.bed_weight_per_area_pa;
@@ -238,14 +248,7 @@ BedDiagnostics bed_diagnostics(const CsvTable& ts, double from_s, double to_s, c
                                               return std_of(x) / mean_of(x);
                                             });
   }
-  if (ts.has("max_layer_void_fraction_in_bed")) {
-    // Rows without a layer below the bed (NaN) count as not slugging.
-    std::vector<double> slugging;
-    for (double e : ts.column("max_layer_void_fraction_in_bed")) slugging.push_back(e > kSlugVoidFraction ? 1.0 : 0.0);
-    select_window(time, slugging, from_s, to_s, t, v);
-    d.slug_fraction = batch_estimate(t, v, plan->batch_s, plan->batches,
-                                     [](const std::vector<double>&, const std::vector<double>& x) { return mean_of(x); });
-  }
+  if (ts.has(kSlugIndicatorColumn)) d.slug_fraction = slug_fraction(time, ts.column(kSlugIndicatorColumn), from_s, to_s, *plan);
   const double weight_N = ref.bed_weight_per_area_pa * ref.cross_section_m2;
   if (std::isfinite(weight_N) && weight_N > 0.0 && ts.has("wall_force_z_N") && ts.has("side_wall_force_z_N")) {
     const auto& wall = ts.column("wall_force_z_N");

@@ -13,6 +13,8 @@
 #include "fluidbed/record/run_recorder.hpp"
 #include "fluidbed/io/atomic_file.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
+#include "fluidbed/record/bed_metrics.hpp"
+#include "fluidbed/record/time_series.hpp"
 
 namespace fluidbed {
 
@@ -212,6 +214,19 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
                       number(r.bed.batches.autocorrelation_time_s) + " s): the standard errors may be too small");
   }
   r.axial = axial_solids_profile(series, grid, r.from_s, r.to_s, r.bed.batches);
+  if (r.has_timeseries && !r.timeseries.has(kSlugIndicatorColumn)) {
+    // Runs from before the time series had the indicator: the same indicator on the snapshots.
+    std::vector<double> times, indicator;
+    for (const auto& path : series) {
+      const double t = snapshot_time_s(path);
+      if (t < r.from_s - 1e-9 || t > r.to_s + 1e-9) continue;
+      times.push_back(t);
+      indicator.push_back(largest_layer_void_fraction_under_a_plug(grid, snapshot_void_fraction(path, grid)));
+    }
+    r.bed.slug_fraction = slug_fraction(times, indicator, r.from_s, r.to_s, r.bed.batches);
+    r.notes.push_back("slug fraction from the " + std::to_string(times.size()) +
+                      " snapshots in the window (timeseries.csv has no " + kSlugIndicatorColumn + " column)");
+  }
   if (r.axial.snapshots < 2 * kMinimumBatches) {
     r.notes.push_back(std::to_string(r.axial.snapshots) + " snapshots in the window: the axial solids profile "
                       "needs a finer output.snapshot_interval for a standard error");
@@ -275,7 +290,7 @@ AnalysisOutputs write_analysis(const std::vector<RunAnalysis>& runs, const fs::p
   bool any_series = false;
   std::string stats = bed_diagnostics_csv_header();
   std::ostringstream series, spectrum;
-  series << std::setprecision(10) << "run,time_s,bed_pressure_drop_pa,bed_height_m,max_layer_void_fraction_in_bed\n";
+  series << std::setprecision(10) << "run,time_s,bed_pressure_drop_pa,bed_height_m," << kSlugIndicatorColumn << "\n";
   spectrum << std::setprecision(8) << "run,frequency_hz,power_normalised\n";
   for (const auto& r : runs) {
     if (!r.has_timeseries) continue;
@@ -285,7 +300,7 @@ AnalysisOutputs write_analysis(const std::vector<RunAnalysis>& runs, const fs::p
     const std::vector<double> none(t.size(), std::numeric_limits<double>::quiet_NaN());
     const auto& dp = r.timeseries.has("pressure_drop_pa") ? r.timeseries.column("pressure_drop_pa") : none;
     const auto& h = r.timeseries.has("bed_height_m") ? r.timeseries.column("bed_height_m") : none;
-    const auto& slug = r.timeseries.has("max_layer_void_fraction_in_bed") ? r.timeseries.column("max_layer_void_fraction_in_bed") : none;
+    const auto& slug = r.timeseries.has(kSlugIndicatorColumn) ? r.timeseries.column(kSlugIndicatorColumn) : none;
     for (std::size_t i = 0; i < t.size(); ++i) {
       series << r.label << "," << t[i] << ",";
       if (std::isfinite(dp[i])) series << dp[i] - r.bed.gas_head_pa;

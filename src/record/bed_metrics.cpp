@@ -38,16 +38,24 @@ BedMetrics bed_metrics(const ParticleState& p, const Spherocylinder& shape, cons
   return m;
 }
 
-double largest_layer_void_fraction_below(const MacGrid& grid, const std::vector<double>& eps, double bed_height_m) {
-  double largest = std::numeric_limits<double>::quiet_NaN();
+double largest_layer_void_fraction_under_a_plug(const MacGrid& grid, const std::vector<double>& eps) {
   const double cells_per_layer = static_cast<double>(grid.nx) * static_cast<double>(grid.ny);
-  for (int k = 0; k < grid.nz && (k + 1) * grid.dz_m <= bed_height_m; ++k) {
+  std::vector<double> layer_mean(static_cast<std::size_t>(grid.nz));
+  for (int k = 0; k < grid.nz; ++k) {
     double sum = 0.0;
     for (int j = 0; j < grid.ny; ++j) {
       for (int i = 0; i < grid.nx; ++i) sum += eps[grid.cell(i, j, k)];
     }
-    const double mean = sum / cells_per_layer;
-    if (!(mean <= largest)) largest = mean;
+    layer_mean[static_cast<std::size_t>(k)] = sum / cells_per_layer;
+  }
+  int highest_plug = -1;
+  for (int k = grid.nz - 1; k >= 0 && highest_plug < 0; --k) {
+    if (layer_mean[static_cast<std::size_t>(k)] < kPlugVoidFraction) highest_plug = k;
+  }
+  double largest = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < highest_plug; ++k) {
+    const double m = layer_mean[static_cast<std::size_t>(k)];
+    if (!(m <= largest)) largest = m;
   }
   return largest;
 }

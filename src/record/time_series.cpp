@@ -31,8 +31,8 @@ void TimeSeries::add(const TimeSeriesRow& r) {
   }
   if (with_gas_) {
     row << ",";
-    if (r.largest_layer_void_fraction_in_bed && std::isfinite(*r.largest_layer_void_fraction_in_bed)) {
-      row << *r.largest_layer_void_fraction_in_bed;
+    if (r.largest_layer_void_fraction_under_a_plug && std::isfinite(*r.largest_layer_void_fraction_under_a_plug)) {
+      row << *r.largest_layer_void_fraction_under_a_plug;
     }
   }
   rows_ += row.str() + "\n";
@@ -45,7 +45,7 @@ void TimeSeries::write(const std::filesystem::path& file) const {
               "gas_kinetic_energy_J";
   }
   header += ",wall_force_z_N,side_wall_force_z_N,particle_momentum_z_kg_m_s";
-  if (with_gas_) header += ",max_layer_void_fraction_in_bed";
+  if (with_gas_) header += "," + std::string(kSlugIndicatorColumn);
   write_text_file_atomically(file, header + "\n" + rows_);
 }
 

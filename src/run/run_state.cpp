@@ -74,8 +74,7 @@ TimeSeriesRow RunState::series_row() {
   }
   if (gas) row.gas = GasSeriesValues{gas->inlet_velocity(), last_gas_step, gas_kinetic_energy_J()};
   if (gas && has_particles()) {
-    row.largest_layer_void_fraction_in_bed =
-        largest_layer_void_fraction_below(gas->grid(), gas->void_fraction(), row.particles->bed_height_m);
+    row.largest_layer_void_fraction_under_a_plug = largest_layer_void_fraction_under_a_plug(gas->grid(), gas->void_fraction());
   }
   return row;
 }

@@ -58,9 +58,14 @@ struct BedReference {
   double granule_s = 0.5;  // batch lengths are whole multiples of it (the online profiles' time block)
 };
 
-// A run counts as slugging while a cell layer below the bed surface is this empty across the
-// whole cross-section (timeseries column max_layer_void_fraction_in_bed).
+// A run counts as slugging while a cell layer under a plug is this empty across the whole
+// cross-section (the time-series column kSlugIndicatorColumn, record/bed_metrics.hpp).
 inline constexpr double kSlugVoidFraction = 0.8;
+
+// Share of the samples of an indicator series in [from_s, to_s] above kSlugVoidFraction (NaN, a
+// sample without a layer under a plug, counts as not slugging), with its batch-means error.
+Estimate slug_fraction(const std::vector<double>& time_s, const std::vector<double>& indicator, double from_s,
+                       double to_s, const BatchPlan& plan);
 
 struct BedDiagnostics {
   bool has_pressure_drop = false;
@@ -70,7 +75,7 @@ struct BedDiagnostics {
   double gas_head_pa = 0.0;
   BatchPlan batches;  // from the larger autocorrelation time of the pressure drop and the bed height
   Estimate relative_fluctuation;  // std / mean of the bed's pressure drop
-  Estimate slug_fraction;         // share of the rows with max_layer_void_fraction_in_bed > kSlugVoidFraction
+  Estimate slug_fraction;         // share of the rows whose slug indicator exceeds kSlugVoidFraction
   Estimate side_wall_share;       // side walls' vertical force / buoyant weight (friction carrying the bed)
   Estimate floor_share;           // the floor's
   // Time mean of ((Δp_bed A + F_walls,z) - dP_z/dt) / W - 1: zero when the bed's vertical

@@ -19,10 +19,14 @@ double bed_height(const ParticleState& p, const Spherocylinder& shape);
 BedMetrics bed_metrics(const ParticleState& p, const Spherocylinder& shape, const Vec3& box_m);
 
 // The slug indicator: the largest cross-section mean void fraction among the cell layers that lie
-// wholly below the bed height. A void that spans the column's cross-section under a plug of rods
-// (a slug) drives it towards 1; bubbles narrower than the column leave it near the dense bed's
-// value. NaN when no layer lies below the bed height. void_fraction: per cell, MacGrid index.
-double largest_layer_void_fraction_below(const MacGrid& grid, const std::vector<double>& void_fraction,
-                                         double bed_height_m);
+// under a plug, i.e. below some layer whose mean void fraction is under kPlugVoidFraction. A void
+// that spans the column's cross-section under a plug of rods (a slug) drives it towards 1;
+// bubbles narrower than the column leave it near the dense bed's value, and the dilute top of the
+// bed and the freeboard, having no plug above them, do not count. NaN when no layer is under a
+// plug (no dense layer above the bottom one). void_fraction: per cell, MacGrid index.
+// Why 0.7: the dense bed's layers sit at 0.42-0.55 and a lifted plug at 0.45-0.65 in the paper
+// case (docs/analysis.md, "Regime measures"); a wall-spanning void is above 0.8.
+inline constexpr double kPlugVoidFraction = 0.7;
+double largest_layer_void_fraction_under_a_plug(const MacGrid& grid, const std::vector<double>& void_fraction);
 
 }  // namespace fluidbed

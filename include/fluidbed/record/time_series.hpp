@@ -29,9 +29,12 @@ struct TimeSeriesRow {
   double time_s = 0.0;
   std::optional<ParticleSeriesValues> particles;  // empty columns in gas-only runs
   std::optional<GasSeriesValues> gas;             // no gas columns in DEM-only runs
-  // Coupled runs: largest_layer_void_fraction_below(the bed height), bed_metrics.hpp.
-  std::optional<double> largest_layer_void_fraction_in_bed;
+  // Coupled runs: largest_layer_void_fraction_under_a_plug, bed_metrics.hpp.
+  std::optional<double> largest_layer_void_fraction_under_a_plug;
 };
+
+// The slug indicator's column (coupled runs).
+inline constexpr const char* kSlugIndicatorColumn = "max_layer_void_fraction_under_plug";
 
 class TimeSeries {
  public:

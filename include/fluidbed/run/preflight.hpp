@@ -21,6 +21,16 @@ inline constexpr int kMaxThreads = 1024;
 
 // Hardware threads this process may run on (its CPU affinity mask, as OpenMP counts them).
 int hardware_threads();
+
+// OpenMP threads wait at every barrier. libgomp's default is to spin for a long time first: beside
+// one other busy process on a 2-core machine a spinning thread holds the core its partner needs,
+// and a 2-thread run became up to 20x slower than a 1-thread one. fluidbed's default is
+// kDefaultWaitPolicy (docs/performance.md, "Threads beside other work", has the measurements),
+// unless the user set OMP_WAIT_POLICY or GOMP_SPINCOUNT. libgomp reads both only when it is
+// loaded, before main, so the process executes itself again, once, with the variable set.
+// Returns when nothing had to change (or the re-execution failed: then libgomp's default stays).
+inline constexpr const char* kDefaultWaitPolicy = "passive";
+void apply_default_openmp_wait_policy(char** argv);
 // The largest thread count accepted: max(kMaxThreads, hardware_threads()).
 int max_threads();
 
