@@ -37,6 +37,17 @@ class SweepTest : public fluidbed::testing::ScratchDirTest {
                                 "settle": {"enabled": false}}},
       "time": {"end": )" + std::to_string(end) + R"(}})");
   }
+  // A small coupled base (60 rods, 4 x 4 x 12 cells, 0.01 s) with profiles at the given heights.
+  fs::path coupled_base(const std::string& heights) {
+    return write("base.json", R"({
+    "domain": {"size": [0.04, 0.04, 0.12]},
+    "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
+                  "initial": {"count": 60, "region": {"min": [0, 0, 0.005], "max": [0.04, 0.04, 0.06]},
+                              "settle": {"enabled": false}}},
+    "gas": {"enabled": true, "cells": [4, 4, 12], "inlet_velocity": 1.0},
+    "analysis": {"heights": )" + heights + R"(, "row_y": [0.02, 0.03]},
+    "time": {"end": 0.01}})");
+  }
   std::string sweep_text(const std::string& extra = "") {
     return R"({"base": ")" + (dir_ / "base.json").string() + R"(", "output_dir": ")" + (dir_ / "out").string() +
            R"(", )" + extra + R"( "runs": [
@@ -149,14 +160,7 @@ TEST_F(SweepTest, InterruptedSweepStopsAndLeavesTheRunUnfinished) {
 }
 
 TEST_F(SweepTest, CombinedAnalysisHasALinePerRun) {
-  write("base.json", R"({
-    "domain": {"size": [0.04, 0.04, 0.12]},
-    "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
-                  "initial": {"count": 60, "region": {"min": [0, 0, 0.005], "max": [0.04, 0.04, 0.06]},
-                              "settle": {"enabled": false}}},
-    "gas": {"enabled": true, "cells": [4, 4, 12], "inlet_velocity": 1.0},
-    "analysis": {"heights": [0.015, 0.035], "row_y": [0.02, 0.03]},
-    "time": {"end": 0.01}})");
+  coupled_base("[0.015, 0.035]");
   const fs::path file = write("s.json", R"({"base": ")" + (dir_ / "base.json").string() + R"(", "output_dir": ")" +
                                             (dir_ / "out").string() + R"(", "analysis": {"from": 0},
     "runs": [{"name": "none", "label": "no lift", "override": {"coupling.lift": "none"}},
@@ -173,14 +177,7 @@ TEST_F(SweepTest, CombinedAnalysisHasALinePerRun) {
 
 // Runs that name one "case" (here: two bed seeds) are pooled, and each case is compared with the first.
 TEST_F(SweepTest, RunsOfOneCasePoolIntoCaseMeansAndComparisons) {
-  write("base.json", R"({
-    "domain": {"size": [0.04, 0.04, 0.12]},
-    "particles": {"shape": {"length": 0.012, "width": 0.003}, "density": 1297,
-                  "initial": {"count": 60, "region": {"min": [0, 0, 0.005], "max": [0.04, 0.04, 0.06]},
-                              "settle": {"enabled": false}}},
-    "gas": {"enabled": true, "cells": [4, 4, 12], "inlet_velocity": 1.0},
-    "analysis": {"heights": [0.015], "row_y": [0.02, 0.03]},
-    "time": {"end": 0.01}})");
+  coupled_base("[0.015]");
   const fs::path file = write("s.json", R"({"base": ")" + (dir_ / "base.json").string() + R"(", "output_dir": ")" +
                                             (dir_ / "out").string() + R"(", "analysis": {"from": 0},
     "runs": [{"name": "a1", "case": "A", "override": {"particles.initial.seed": 1}},
