@@ -266,9 +266,9 @@ TEST_F(InputHardeningCli, HugeThreadCountIsAnErrorNotACrash) {
 }
 
 // Row 2: more threads than the hardware has: a warning naming the count, and the run goes on.
-// Beside other busy processes, spinning barrier waits made a 2-thread run 20x slower than one
-// thread: fluidbed's threads sleep at barriers unless the user chose a wait policy.
-TEST_F(InputHardeningCli, ThreadsSleepAtBarriersUnlessTheUserChoseAWaitPolicy) {
+// Beside other busy processes, long spinning barrier waits made a 2-thread run 20x slower than
+// one thread: fluidbed's threads spin only briefly before they sleep, unless the user chose.
+TEST_F(InputHardeningCli, ThreadsSpinOnlyBrieflyAtBarriersUnlessTheUserChose) {
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT") || std::getenv("FLUIDBED_WAIT_POLICY_SET")) {
     GTEST_SKIP() << "the test environment sets a wait policy already";
   }
@@ -279,7 +279,7 @@ TEST_F(InputHardeningCli, ThreadsSleepAtBarriersUnlessTheUserChoseAWaitPolicy) {
   };
   const CliOutcome chosen_by_us = run_cli({"--version"}, dir_, 30.0, {"OMP_DISPLAY_ENV=verbose"});
   EXPECT_EQ(chosen_by_us.exit_code, 0) << chosen_by_us.err;
-  EXPECT_EQ(last_spin_count(chosen_by_us.err), "0") << chosen_by_us.err;
+  EXPECT_EQ(last_spin_count(chosen_by_us.err), kDefaultSpinCount) << chosen_by_us.err;
   const CliOutcome chosen_by_user = run_cli({"--version"}, dir_, 30.0, {"OMP_DISPLAY_ENV=verbose", "OMP_WAIT_POLICY=active"});
   EXPECT_NE(chosen_by_user.err.find("OMP_WAIT_POLICY = 'ACTIVE'"), std::string::npos) << chosen_by_user.err;
   const CliOutcome spin_count = run_cli({"--version"}, dir_, 30.0, {"OMP_DISPLAY_ENV=verbose", "GOMP_SPINCOUNT=1234"});

@@ -103,6 +103,9 @@ TEST_F(SweepTest, BadSweepFilesNameTheKey) {
   EXPECT_NE(message("{" + base + R"(, "runs": [{"name": "a"}, {"name": "a"}]})").find("used twice"), std::string::npos);
   EXPECT_NE(message("{" + base + R"(, "runs": [{"name": "../x"}]})").find("runs[0].name"), std::string::npos);
   EXPECT_NE(message("{" + base + R"(, "runs": []})").find("runs"), std::string::npos);
+  EXPECT_NE(message("{" + base + R"(, "runs": [{"name": "a", "label": "no lift, seed 1"}]})").find("runs[0].label"),
+            std::string::npos);
+  EXPECT_NE(message("{" + base + R"(, "runs": [{"name": "a", "case": "x,y"}]})").find("runs[0].case"), std::string::npos);
   // A bad override is found before anything runs, exit 2.
   const fs::path file = write("s.json", "{" + base + R"(, "output_dir": ")" + (dir_ / "out").string() +
                                             R"(", "runs": [{"name": "a", "override": {"dem.dtt": 1}}]})");

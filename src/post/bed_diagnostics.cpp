@@ -264,8 +264,8 @@ BedDiagnostics bed_diagnostics(const CsvTable& ts, double from_s, double to_s, c
     select_window(time, floor_share, from_s, to_s, t, v);
     d.floor_share = batch_estimate(t, v, plan->batch_s, plan->batches, mean_in);
     if (!bed_pressure_drop.empty() && ts.has("particle_momentum_z_kg_m_s")) {
-      // Rows pack (support / W, P_z) as two series sharing the times; the statistic takes the
-      // mean support and subtracts the momentum change over the batch.
+      // The residual needs two columns at once (the support and the momentum): its statistic
+      // gets the rows' indices and looks both up, mean support minus the momentum's rate of change.
       const auto& momentum = ts.column("particle_momentum_z_kg_m_s");
       std::vector<double> support(wall.size());
       for (std::size_t i = 0; i < wall.size(); ++i) {

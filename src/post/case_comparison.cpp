@@ -193,11 +193,14 @@ void print_comparison(std::ostream& os, const std::vector<CaseAnalysis>& cases) 
     for (std::size_t d = 0; d < c.diagnostics.size() && d < ref.diagnostics.size(); ++d) {
       const auto& [name, a] = c.diagnostics[d];
       const CaseEstimate& b = ref.diagnostics[d].second;
-      if (!std::isfinite(a.standard_error) && !std::isfinite(b.standard_error)) continue;
+      if (!std::isfinite(a.mean) || !std::isfinite(b.mean)) continue;
       const Difference diff = compare_cases(a, b);
       os << "  " << std::left << std::setw(30) << name.quantity << std::right << " " << a.mean << " +- "
          << a.standard_error << " vs " << b.mean << " +- " << b.standard_error << " " << name.unit << ": "
-         << (diff.significant ? "differs" : "no real difference") << "\n";
+         << (!std::isfinite(diff.twice_combined_standard_error) ? "error unknown (too few batches)"
+             : diff.significant                                 ? "differs"
+                                                                : "no real difference")
+         << "\n";
     }
   }
   os << std::setprecision(6);

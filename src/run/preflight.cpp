@@ -103,10 +103,10 @@ void apply_default_openmp_wait_policy(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
   // The marker stops a loop should the variable not survive the exec.
   if (std::getenv("FLUIDBED_WAIT_POLICY_SET")) return;
-  setenv("OMP_WAIT_POLICY", kDefaultWaitPolicy, 1);
+  setenv("GOMP_SPINCOUNT", kDefaultSpinCount, 1);
   setenv("FLUIDBED_WAIT_POLICY_SET", "1", 1);
   execv("/proc/self/exe", argv);
-  unsetenv("OMP_WAIT_POLICY");  // exec failed: run on with libgomp's default, as the environment said
+  unsetenv("GOMP_SPINCOUNT");  // exec failed: run on with libgomp's default, as the environment said
 }
 
 int hardware_threads() { return std::max(1, omp_get_num_procs()); }

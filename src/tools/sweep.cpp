@@ -96,6 +96,12 @@ SweepSpec load_sweep(const fs::path& file) {
       if (!names.insert(run.name).second) r.fail("name", "\"" + run.name + "\" is used twice");
       run.label = r.string("label", run.name);
       run.case_name = r.string("case", run.label);
+      // Both become CSV cells and column names, written unquoted.
+      for (const auto& [key, text] : {std::pair<const char*, const std::string&>{"label", run.label}, {"case", run.case_name}}) {
+        if (text.find_first_of(",\"\n\r") != std::string::npos) {
+          r.fail(key, "\"" + text + "\": no commas, quotes or line breaks (it names a CSV column)");
+        }
+      }
       if (r.has("override")) {
         (void)r.child("override");
         run.override = runs[i]["override"];

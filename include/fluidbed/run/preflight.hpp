@@ -24,12 +24,14 @@ int hardware_threads();
 
 // OpenMP threads wait at every barrier. libgomp's default is to spin for a long time first: beside
 // one other busy process on a 2-core machine a spinning thread holds the core its partner needs,
-// and a 2-thread run became up to 20x slower than a 1-thread one. fluidbed's default is
-// kDefaultWaitPolicy (docs/performance.md, "Threads beside other work", has the measurements),
+// and a 2-thread run became up to 20x slower than a 1-thread one; sleeping at once (passive)
+// costs the gas solver's many short parallel regions a futex wake-up each (the paper case's
+// 2-thread step 1.5x slower on an idle machine). fluidbed's default is a short spin, GOMP_SPINCOUNT
+// = kDefaultSpinCount (docs/performance.md, "Threads beside other work", has the measurements),
 // unless the user set OMP_WAIT_POLICY or GOMP_SPINCOUNT. libgomp reads both only when it is
 // loaded, before main, so the process executes itself again, once, with the variable set.
 // Returns when nothing had to change (or the re-execution failed: then libgomp's default stays).
-inline constexpr const char* kDefaultWaitPolicy = "passive";
+inline constexpr const char* kDefaultSpinCount = "300";
 void apply_default_openmp_wait_policy(char** argv);
 // The largest thread count accepted: max(kMaxThreads, hardware_threads()).
 int max_threads();

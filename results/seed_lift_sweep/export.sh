@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Copies the small results of runs/seed_lift_sweep into results/seed_lift_sweep (no snapshots,
+# no checkpoints): the analysis CSVs, each run's profiles.h5, summary.json, config.json and its
+# time series decimated to every 10th row (0.01 s).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+src=runs/seed_lift_sweep; dst=results/seed_lift_sweep
+mkdir -p $dst/analysis
+for f in profiles.csv v_z.csv eps_f.csv orientation.csv regime.csv axial_profile.csv cases_profiles.csv \
+         cases_regime.csv comparison.csv bed_diagnostics.csv pressure_spectrum.csv; do
+  cp $src/analysis/$f $dst/analysis/
+done
+awk -F, 'NR == 1 || (NR % 10) == 2' $src/analysis/bed_series.csv > $dst/analysis/bed_series.csv
+for r in none_s2017 none_s2018 zdf_s2017 zdf_s2018; do
+  mkdir -p $dst/$r
+  cp $src/$r/profiles.h5 $src/$r/summary.json $src/$r/config.json $dst/$r/
+  awk 'NR == 1 || (NR % 10) == 1' $src/$r/timeseries.csv > $dst/$r/timeseries_every_10th_row.csv
+done
+du -sh $dst
