@@ -123,6 +123,20 @@ CLI::Validator finite_number(double lo, double hi, const std::string& unit, bool
 
 constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 
+// One of a few names, spelt exactly (as the config's choice keys are): "got "3-chi"; must be 1-chi or 2-chi".
+CLI::Validator one_of(const std::vector<std::string>& names) {
+  std::string expected;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    expected += (i == 0 ? "" : (i + 1 == names.size() ? " or " : ", ")) + names[i];
+  }
+  return CLI::Validator(
+      [=](std::string& value) -> std::string {
+        if (std::find(names.begin(), names.end(), value) != names.end()) return {};
+        return "got " + shown(value) + "; must be " + expected;
+      },
+      "");
+}
+
 CLI::Validator thread_count() {
   return whole_number(1, fluidbed::max_threads(), [](long long v) -> std::optional<std::string> {
     return fluidbed::thread_count_problem(v);
@@ -203,8 +217,9 @@ int run_command(const RunArguments& args) {
 }
 
 // What each lift model does for the configured particle, before a day is spent on a run.
+// exponent: "1-chi", "2-chi" or empty (the config's coupling.drag_voidage_exponent, else 1-chi).
 int closures_command(double reynolds, double void_fraction, std::vector<double> alphas_deg, bool csv,
-                     const std::string& config_path) {
+                     const std::string& config_path, const std::string& exponent) {
   using namespace fluidbed;
   Spherocylinder shape = Spherocylinder::from_length_width(0.012, 0.003, 1297.0);
   closures::FluidProperties fluid;
@@ -215,6 +230,11 @@ int closures_command(double reynolds, double void_fraction, std::vector<double> 
     shape = config.shape;
     fluid = {config.gas.density_kg_m3, config.gas.viscosity_pa_s};
     model = config.coupling.force_model;
+  }
+  // The same names and offsets as the config key (src/run/config_coupling.cpp); the option wins.
+  if (!exponent.empty()) {
+    model.voidage_exponent_offset =
+        exponent == "1-chi" ? closures::kDiFeliceExponentOffsetPaper : closures::kDiFeliceExponentOffsetCfdem;
   }
   if (alphas_deg.empty()) {
     for (int a = 0; a <= 90; a += 5) alphas_deg.push_back(a);
@@ -230,8 +250,12 @@ int closures_command(double reynolds, double void_fraction, std::vector<double> 
   }
   const char* columns[] = {"alpha_deg", "C_D", "chi", "C_L_hoerner", "C_L_zastawny", "F_drag_N", "F_lift_hoerner_N",
                            "F_lift_zastawny_N", "F_lift_zastawny_difelice_N"};
+  // CSV rows carry the factors as columns (the text table says them once, above it).
+  const char* csv_columns[] = {"voidage_drag", "voidage_lift_hoerner_zastawny", "voidage_lift_zastawny_difelice"};
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   std::vector<std::array<double, 9>> rows;
+  // The voidage factors the closures applied (the same at every alpha: chi depends on Re alone).
+  double drag_voidage = 0.0, lift_voidage_eq12 = 0.0, lift_voidage_eq14 = 0.0;
   for (double alpha : alphas_deg) {
     // Slip along z, axis tilted by alpha from it.
     const Vec3 slip(0, 0, speed);
@@ -245,6 +269,9 @@ int closures_command(double reynolds, double void_fraction, std::vector<double> 
     const auto hoerner = with_lift(closures::LiftModel::Hoerner);
     const auto zastawny = with_lift(closures::LiftModel::Zastawny);
     const auto zastawny_df = with_lift(closures::LiftModel::ZastawnyDiFelice);
+    drag_voidage = hoerner.drag_voidage_factor;
+    lift_voidage_eq12 = zastawny.lift_voidage_factor;
+    lift_voidage_eq14 = zastawny_df.lift_voidage_factor;
     rows.push_back({alpha, hoerner.drag_coefficient, hoerner.chi, hoerner.lift_coefficient, zastawny.lift_coefficient,
                     hoerner.drag(slip).norm(), hoerner.lift.norm(), zastawny.lift.norm(), zastawny_df.lift.norm()});
     const auto& values = rows.back();
@@ -263,11 +290,20 @@ int closures_command(double reynolds, double void_fraction, std::vector<double> 
     std::cout << "particle: length " << shape.total_length() << " m, width " << shape.width() << " m, d_p " << d
               << " m, Phi " << shape.sphericity() << "; gas rho " << fluid.density_kg_m3 << " kg/m3, mu "
               << fluid.viscosity_pa_s << " Pa s\nRe_p " << reynolds << ", eps_f " << void_fraction << " -> slip "
-              << speed << " m/s; drag voidage factor eps^(" << model.voidage_exponent_offset << " - chi)\n";
+              << speed << " m/s\n";
+    // With 2-chi, Eq. 14's lift takes eps^(2-chi) like the drag, not MODEL.md's eps^(1-chi), so
+    // that C_L / C_D stays the paper's (docs/coupling.md): the line says which factor each force uses.
+    const std::string drag_factor = "eps^(" + number_text(model.voidage_exponent_offset) + "-chi)";
+    std::cout << "voidage factor (chi " << rows.front()[2] << "): drag " << drag_factor << " = " << drag_voidage
+              << "; lift hoerner, zastawny eps^2 = " << lift_voidage_eq12 << " (Eq. 12); lift zastawny_difelice "
+              << drag_factor << " = " << lift_voidage_eq14 << " (Eq. 14, the drag's factor)\n";
   }
   for (std::size_t c = 0; c < std::size(columns); ++c) {
     if (csv) std::cout << (c ? "," : "") << columns[c];
     else std::cout << std::setw(column_width(c)) << columns[c];
+  }
+  if (csv) {
+    for (const char* c : csv_columns) std::cout << "," << c;
   }
   std::cout << "\n";
   for (const auto& values : rows) {
@@ -275,6 +311,7 @@ int closures_command(double reynolds, double void_fraction, std::vector<double> 
       if (csv) std::cout << (c ? "," : "") << std::setprecision(8) << values[c];
       else std::cout << std::setw(column_width(c)) << std::setprecision(6) << values[c];
     }
+    if (csv) std::cout << "," << drag_voidage << "," << lift_voidage_eq12 << "," << lift_voidage_eq14;
     std::cout << "\n";
   }
   return 0;
@@ -429,7 +466,7 @@ int main(int argc, char** argv) {
   double reynolds = 0.0, void_fraction = 1.0;
   std::vector<double> alphas;
   bool csv = false;
-  std::string closures_config;
+  std::string closures_config, closures_exponent;
   CLI::App* closures_cmd = app.add_subcommand(
       "closures", "Print drag and lift coefficients and forces per angle of attack for the configured particle");
   closures_cmd->add_option("--re", reynolds, "Particle Reynolds number eps rho d_p |v_rel| / mu, 1e-6 to 1e6")
@@ -441,6 +478,10 @@ int main(int argc, char** argv) {
   closures_cmd->add_flag("--csv", csv, "Comma-separated output");
   closures_cmd->add_option("--config", closures_config, "Take particle, gas and closure settings from this config")
       ->check(CLI::ExistingFile);
+  closures_cmd->add_option("--drag-voidage-exponent", closures_exponent,
+                           "Di Felice voidage factor eps^(1-chi) (paper, Eq. 10) or eps^(2-chi) (CFDEM), as "
+                           "coupling.drag_voidage_exponent (default: the config's, else 1-chi)")
+      ->transform(one_of({"1-chi", "2-chi"}));
 
   fluidbed::BenchOptions bench_options;
   std::string peers_script;
@@ -548,7 +589,9 @@ int main(int argc, char** argv) {
       fluidbed::run_benchmarks(bench_options, std::cout);
       return 0;
     }
-    if (closures_cmd->parsed()) return closures_command(reynolds, void_fraction, alphas, csv, closures_config);
+    if (closures_cmd->parsed()) {
+      return closures_command(reynolds, void_fraction, alphas, csv, closures_config, closures_exponent);
+    }
     if (analyze->parsed()) return analyze_command(analyze_args);
     if (sweep->parsed()) {
       if (sweep_end > 0) sweep_options.end_time_s = sweep_end;

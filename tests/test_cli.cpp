@@ -192,8 +192,34 @@ TEST_F(CliTest, ClosuresTablePrintsTheCheckValues) {
   EXPECT_NE(r.output.find(",0.38096"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(",0.58243"), std::string::npos) << r.output;
   const Result table = run_fluidbed("closures --re 100");
-  EXPECT_EQ(std::count(table.output.begin(), table.output.end(), '\n'), 3 + 19) << table.output;
+  EXPECT_EQ(std::count(table.output.begin(), table.output.end(), '\n'), 4 + 19) << table.output;
   EXPECT_NE(run_fluidbed("closures --re -1").exit_code, 0);
+}
+
+// The table says which voidage factor drag and lift use: with 2-chi, Eq. 14's lift takes the drag's
+// eps^(2-chi) (docs/coupling.md). chi(100) = 3.12638 (MODEL.md), so at eps 0.5 the factors are
+// 0.5^(2 - 3.12638) = 2.18310 and 0.5^(1 - 3.12638) = 4.36620; Eq. 12's eps^2 = 0.25.
+TEST_F(CliTest, ClosuresTableNamesTheVoidageFactorOfDragAndLift) {
+  const Result cfdem = run_fluidbed("closures --re 100 --eps 0.5 --alpha 30 --drag-voidage-exponent 2-chi");
+  ASSERT_EQ(cfdem.exit_code, 0) << cfdem.output;
+  EXPECT_NE(cfdem.output.find("drag eps^(2-chi) = 2.1831"), std::string::npos) << cfdem.output;
+  EXPECT_NE(cfdem.output.find("lift hoerner, zastawny eps^2 = 0.25 (Eq. 12)"), std::string::npos) << cfdem.output;
+  EXPECT_NE(cfdem.output.find("lift zastawny_difelice eps^(2-chi) = 2.1831"), std::string::npos) << cfdem.output;
+  const Result paper = run_fluidbed("closures --re 100 --eps 0.5 --alpha 30");
+  ASSERT_EQ(paper.exit_code, 0) << paper.output;
+  EXPECT_NE(paper.output.find("drag eps^(1-chi) = 4.3662"), std::string::npos) << paper.output;
+  EXPECT_NE(paper.output.find("lift zastawny_difelice eps^(1-chi) = 4.3662"), std::string::npos) << paper.output;
+  // CSV: the factors as the last three columns.
+  const Result csv = run_fluidbed("closures --re 100 --eps 0.5 --alpha 30 --csv --drag-voidage-exponent 2-chi");
+  ASSERT_EQ(csv.exit_code, 0) << csv.output;
+  EXPECT_NE(csv.output.find(",voidage_drag,voidage_lift_hoerner_zastawny,voidage_lift_zastawny_difelice\n"),
+            std::string::npos) << csv.output;
+  EXPECT_NE(csv.output.find(",2.18309"), std::string::npos) << csv.output;
+  EXPECT_NE(csv.output.find(",0.25,2.18309"), std::string::npos) << csv.output;
+  // The config key's two names and nothing else: one line, exit status 2 like every usage error.
+  const Result bad = run_fluidbed("closures --re 100 --drag-voidage-exponent 3-chi", true);
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_EQ(bad.output, "fluidbed: error: --drag-voidage-exponent: got \"3-chi\"; must be 1-chi or 2-chi\n");
 }
 
 TEST_F(CliTest, MissingConfigFile) {

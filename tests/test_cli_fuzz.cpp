@@ -306,7 +306,8 @@ TEST_F(CliFuzz, Closures) {
           {"--eps", {"1", "0.5", "1e-6", "0.4"}, 1, 0.25},
           {"--alpha", {"0", "45", "90", "30.5"}, -1, 0.2},
           {"--csv", {}, 0},
-          {"--config", {dem_, coupled_, gas_only_}, 1, 0.3, true}}};
+          {"--config", {dem_, coupled_, gas_only_}, 1, 0.3, true},
+          {"--drag-voidage-exponent", {"1-chi", "2-chi", "3-chi", "2-CHI"}, 1, 0.25}}};
   expect_both_kinds(fuzz(s));
 }
 

@@ -123,5 +123,32 @@ TEST(Closures, VoidageFactorUsesTheNamedExponent) {
   EXPECT_EQ(di_felice_voidage_factor(1.0, di_felice_chi(re), 1.0), 1.0);
 }
 
+// Eq. 14's lift takes the drag's voidage factor, whichever exponent the drag uses: with 2-chi it is
+// eps^(2-chi), not the eps^(1-chi) MODEL.md writes, so |F_L| / |F_D| is the single-particle
+// C_L / C_D at every eps (docs/coupling.md). Eq. 12's lift keeps eps^2.
+TEST(Closures, DiFeliceLiftSharesTheDragVoidageFactor) {
+  const Spherocylinder s = paper();
+  const FluidProperties water{1000.0, 1e-3};
+  const Vec3 axis = Vec3(std::sin(30 * kDeg), 0.0, std::cos(30 * kDeg));
+  for (double offset : {kDiFeliceExponentOffsetPaper, kDiFeliceExponentOffsetCfdem}) {
+    for (double eps : {1.0, 0.7, 0.45}) {
+      ForceModel model;
+      model.voidage_exponent_offset = offset;
+      model.lift = LiftModel::ZastawnyDiFelice;
+      const Vec3 slip(0.0, 0.0, 0.05 / eps);
+      const ParticleFluidForce f = particle_fluid_force(slip, axis, eps, s, water, model);
+      EXPECT_NEAR(f.drag_voidage_factor / std::pow(eps, offset - f.chi), 1.0, 1e-14);
+      EXPECT_EQ(f.lift_voidage_factor, f.drag_voidage_factor);
+      EXPECT_NEAR(f.lift.norm() / f.drag(slip).norm() / (f.lift_coefficient / f.drag_coefficient), 1.0, 1e-12)
+          << "offset " << offset << ", eps " << eps;
+      model.lift = LiftModel::Zastawny;
+      const ParticleFluidForce eq12 = particle_fluid_force(slip, axis, eps, s, water, model);
+      EXPECT_NEAR(eq12.lift_voidage_factor, eps * eps, 1e-15);
+      // Same C_L, so the lifts differ by exactly the ratio of their voidage factors.
+      EXPECT_NEAR(f.lift.norm() / eq12.lift.norm(), f.drag_voidage_factor / (eps * eps), 1e-12);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fluidbed

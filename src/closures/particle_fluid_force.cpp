@@ -24,6 +24,8 @@ ParticleFluidForce particle_fluid_force(const Vec3& slip, const Vec3& axis, doub
   f.chi = di_felice_chi(f.reynolds);  // 3.7 in the Re -> 0 limit (log10(0) = -inf)
   const double area = 0.25 * kPi * d * d;
   const double voidage = di_felice_voidage_factor(eps, f.chi, model.voidage_exponent_offset);
+  f.drag_voidage_factor = voidage;
+  f.lift_voidage_factor = lift_voidage_factor(model.lift, eps, voidage);
   const double cd_times_speed = hoelzer_sommerfeld_drag_coefficient_times_speed(re_per_speed, speed, phi, phi_perp);
   f.drag_per_slip = 0.5 * fluid.density_kg_m3 * voidage * area * cd_times_speed;
   if (speed == 0.0) return f;
@@ -42,9 +44,9 @@ ParticleFluidForce particle_fluid_force(const Vec3& slip, const Vec3& axis, doub
       break;
   }
   if (f.lift_coefficient != 0.0) {
-    // Eq. 12 has eps^2; Eq. 14 (the Di Felice form) the drag's voidage factor.
-    const double lift_voidage = model.lift == LiftModel::ZastawnyDiFelice ? voidage : eps * eps;
-    const double magnitude = 0.5 * f.lift_coefficient * fluid.density_kg_m3 * lift_voidage * area * speed * speed;
+    // Eq. 12 has eps^2; Eq. 14 (the Di Felice form) the drag's voidage factor (lift_voidage_factor).
+    const double magnitude =
+        0.5 * f.lift_coefficient * fluid.density_kg_m3 * f.lift_voidage_factor * area * speed * speed;
     f.lift = magnitude * lift_direction(axis, slip);
   }
   return f;

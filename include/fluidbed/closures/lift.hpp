@@ -49,6 +49,22 @@ inline double zastawny_lift_coefficient(double reynolds, double alpha_rad, const
          std::pow(c, b[7] + b[8] * std::pow(re, b[9]));
 }
 
+// The voidage factor of the lift magnitude: Eq. 12 (hoerner, zastawny) has eps^2; Eq. 14
+// (zastawny_difelice, "the Di Felice form") takes the drag's own factor, whichever exponent the
+// drag uses (eps^(1-chi) or eps^(2-chi), drag_voidage_factor from di_felice_voidage_factor). So with
+// `2-chi` the lift is eps^(2-chi), not the eps^(1-chi) MODEL.md writes in Eq. 14: the two forces then
+// share one factor and their ratio |F_L| / |F_D| = C_L / C_D is the single-particle ratio of the
+// paper at every eps (docs/coupling.md). None has no lift (0).
+inline double lift_voidage_factor(LiftModel model, double void_fraction, double drag_voidage_factor) {
+  switch (model) {
+    case LiftModel::None: return 0.0;
+    case LiftModel::Hoerner:
+    case LiftModel::Zastawny: return void_fraction * void_fraction;
+    case LiftModel::ZastawnyDiFelice: return drag_voidage_factor;
+  }
+  return 0.0;
+}
+
 // Unit lift direction (Eq. 13): normal to the slip, in the plane of the axis and the slip,
 // sign(u.v) ((u x v) x v) / |(u x v) x v|. Zero when the axis is parallel or normal to the slip
 // (or the slip vanishes), where the direction is undefined and the lift coefficient is zero.

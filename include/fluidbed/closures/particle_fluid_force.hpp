@@ -25,6 +25,8 @@ struct ParticleFluidForce {
   double alpha_rad = 0.0;     // angle between the axis and the slip, in [0, pi/2]
   double drag_coefficient = 0.0;
   double chi = 0.0;
+  double drag_voidage_factor = 0.0;  // eps^(offset - chi) of Eq. 10
+  double lift_voidage_factor = 0.0;  // of the lift model: eps^2 (Eq. 12), the drag's (Eq. 14), 0 (none)
   double drag_per_slip = 0.0;  // K in F_D = K v_rel (kg/s); finite in the zero-slip limit
   double lift_coefficient = 0.0;
   Vec3 lift = Vec3::Zero();    // N
