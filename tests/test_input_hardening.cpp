@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 #include <malloc.h>
 
+#include <cstddef>
+
 #if defined(__SANITIZE_ADDRESS__)
 #define FLUIDBED_TEST_UNDER_ASAN 1
-#include <sanitizer/allocator_interface.h>
+// From the ASan runtime (its header, sanitizer/allocator_interface.h, ships with clang, not GCC 12).
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
 #else
 #define FLUIDBED_TEST_UNDER_ASAN 0
 #endif
