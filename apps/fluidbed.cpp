@@ -21,6 +21,7 @@
 #include <optional>
 
 #include "fluidbed/tools/bench.hpp"
+#include "fluidbed/post/homogeneous_expansion.hpp"
 #include "fluidbed/post/ovito_dump.hpp"
 #include "fluidbed/post/quicklook.hpp"
 #include "fluidbed/post/run_analysis.hpp"
@@ -362,6 +363,39 @@ int analyze_command(const AnalyzeArgs& a) {
   return 0;
 }
 
+struct ExpansionArgs {
+  std::vector<std::string> run_dirs;
+  double from = -1.0, to = -1.0;
+  bool csv = false;
+};
+
+// The liquid-fluidization check (docs/validation.md): the measured void fraction of each run's
+// expanded bed against the drag closure's balance.
+int expansion_command(const ExpansionArgs& a) {
+  using namespace fluidbed;
+  namespace fs = std::filesystem;
+  if (a.from >= 0.0 && a.to >= 0.0 && !(a.to > a.from)) {
+    throw UsageError("--to: " + number_text(a.to) + " s is not after --from (" + number_text(a.from) +
+                     " s); expected an averaging window --from T0 --to T1 with T1 > T0");
+  }
+  ExpansionOptions o;
+  if (a.from >= 0.0) o.from_s = a.from;
+  if (a.to >= 0.0) o.to_s = a.to;
+  std::vector<ExpansionRun> runs;
+  for (const auto& d : a.run_dirs) {
+    const fs::path dir = fs::path(d).lexically_normal();
+    const std::string label = (dir.filename().empty() ? dir.parent_path() : dir).filename().string();
+    runs.push_back(measure_expansion(dir, label, o));
+  }
+  if (a.csv) {
+    std::cout << expansion_csv_header();
+    for (const auto& r : runs) std::cout << expansion_csv_row(r);
+  } else {
+    print_expansion_table(std::cout, runs);
+  }
+  return 0;
+}
+
 // A file to be written: its folder must exist and it must not be a folder itself. Found here
 // rather than after the inputs have been read (or a script started).
 void check_output_file(const std::string& option, const std::filesystem::path& file, const std::string& what) {
@@ -522,6 +556,17 @@ int main(int argc, char** argv) {
   analyze->add_option("--out", analyze_args.out, "Output folder (default: RUN_DIR/analysis)")->check(kNonEmptyPath);
   analyze->add_flag("--no-plots", analyze_args.no_plots, "Write the CSVs only");
 
+  ExpansionArgs expansion_args;
+  CLI::App* expansion = app.add_subcommand(
+      "expansion", "Void fraction of a homogeneously expanded bed against the drag closure's balance (runs with gas)");
+  expansion->add_option("run_dir", expansion_args.run_dirs, "Run folder(s), one row each")
+      ->required()->check(CLI::ExistingDirectory);
+  expansion->add_option("--from", expansion_args.from, "Start of the averaging window, s (default: half the run's end)")
+      ->transform(finite_number(0.0, kNone, "s"));
+  expansion->add_option("--to", expansion_args.to, "End of the averaging window, s (default: the end of the run)")
+      ->transform(finite_number(0.0, kNone, "s"));
+  expansion->add_flag("--csv", expansion_args.csv, "Comma-separated output");
+
   std::string sweep_file;
   fluidbed::SweepOptions sweep_options;
   double sweep_end = -1.0, sweep_from = -1.0, sweep_to = -1.0;
@@ -593,6 +638,7 @@ int main(int argc, char** argv) {
       return closures_command(reynolds, void_fraction, alphas, csv, closures_config, closures_exponent);
     }
     if (analyze->parsed()) return analyze_command(analyze_args);
+    if (expansion->parsed()) return expansion_command(expansion_args);
     if (sweep->parsed()) {
       if (sweep_end > 0) sweep_options.end_time_s = sweep_end;
       if (sweep_from >= 0) sweep_options.from_s = sweep_from;

@@ -311,6 +311,17 @@ TEST_F(CliFuzz, Closures) {
   expect_both_kinds(fuzz(s));
 }
 
+TEST_F(CliFuzz, Expansion) {
+  const std::string dem_run = make_run(dem_, "dem_run");
+  const std::string coupled_run = make_run(coupled_, "coupled_run");
+  Spec s{"expansion",
+         {{"run_dir", {coupled_run, coupled_run, dem_run}, -1, 0.3, true}},
+         {{"--from", {"0", "0.0001", "0.0002", "1"}, 1, 0.25},
+          {"--to", {"0.0003", "0.0005", "1"}, 1, 0.25},
+          {"--csv", {}, 0}}};
+  expect_both_kinds(fuzz(s));
+}
+
 TEST_F(CliFuzz, Analyze) {
   const std::string dem_run = make_run(dem_, "dem_run");
   const std::string coupled_run = make_run(coupled_, "coupled_run");
@@ -383,7 +394,7 @@ TEST_F(CliFuzz, Bench) {
 
 TEST_F(CliFuzz, NoSubcommand) {
   Spec s{"",
-         {{"subcommand", {"run", "closures", "analyze", "sweep", "export", "plot", "bench", "rn", "RUN"}, 1, 0.2}},
+         {{"subcommand", {"run", "closures", "analyze", "expansion", "sweep", "export", "plot", "bench", "rn", "RUN"}, 1, 0.2}},
          {{"--help", {}, 0}, {"--version", {}, 0}, {"-h", {}, 0}, threads()}};
   expect_both_kinds(fuzz(s));
 }
