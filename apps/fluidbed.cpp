@@ -534,6 +534,9 @@ int main(int argc, char** argv) {
       ->transform(whole_number(1, 8))->capture_default_str();
   bench->add_option("--paper-time", bench_options.paper_time_s, "Simulated seconds of the paper-case timing")
       ->transform(finite_number(0.0, kNone, "s", true))->capture_default_str();
+  bench->add_option("--busy-time", bench_options.busy_paper_time_s,
+                    "Simulated seconds of the paper case beside one busy process (0: skip that row)")
+      ->transform(finite_number(0.0, kNone, "s"))->capture_default_str();
   bench->add_option("--peers", peers_script, "Also run the LIGGGHTS and pisoFoam peers (benchmarks/peers/run_peers.sh)")
       ->check(CLI::ExistingFile);
   bench->add_flag("--quick", quick, "A two-minute look: 0.02 s of the paper case, 8k and 64k only");

@@ -78,6 +78,16 @@ ExpansionStat stat_of(const std::vector<double>& v) {
   return s;
 }
 
+// Population standard deviation of the entries with weight > 0 (each the sum over the window
+// divided by its count: a time mean).
+double spread_of_means(const std::vector<double>& sum, const std::vector<double>& count) {
+  std::vector<double> means;
+  for (std::size_t i = 0; i < sum.size(); ++i) {
+    if (count[i] > 0) means.push_back(sum[i] / count[i]);
+  }
+  return stat_of(means).std_dev;
+}
+
 double mean_of(const std::vector<double>& v, std::size_t begin, std::size_t end) {
   if (end <= begin) return ExpansionBalance::kNan;
   double sum = 0.0;
@@ -183,13 +193,22 @@ ExpansionRun measure_expansion(const fs::path& run_dir, const std::string& label
   const closures::FluidProperties fluid{config.gas.density_kg_m3, config.gas.viscosity_pa_s};
   const double g = config.gravity_m_s2.norm();
   std::vector<double> eps_middle, eps_height, eps_predicted, uz2;
+  const auto columns = static_cast<std::size_t>(grid.nx * grid.ny);
+  const auto layers = static_cast<std::size_t>(r.last_layer - r.first_layer + 1);
+  std::vector<double> column_eps(columns, 0.0), column_vz(columns, 0.0), column_rods(columns, 0.0);
+  std::vector<double> layer_eps(layers, 0.0);
   for (std::size_t t = 0; t < frames.size(); ++t) {
     const Frame& fr = frames[t];
     double sum = 0.0;
     std::size_t cells = 0;
     for (int k = r.first_layer; k <= r.last_layer; ++k) {
       for (int j = 0; j < grid.ny; ++j) {
-        for (int i = 0; i < grid.nx; ++i, ++cells) sum += fr.eps[grid.cell(i, j, k)];
+        for (int i = 0; i < grid.nx; ++i, ++cells) {
+          const double e = fr.eps[grid.cell(i, j, k)];
+          sum += e;
+          column_eps[static_cast<std::size_t>(j * grid.nx + i)] += e;
+          layer_eps[static_cast<std::size_t>(k - r.first_layer)] += e;
+        }
       }
     }
     eps_middle.push_back(sum / static_cast<double>(cells));
@@ -199,6 +218,12 @@ ExpansionRun measure_expansion(const fs::path& run_dir, const std::string& label
     for (std::size_t i = 0; i < fr.particles.size(); ++i) {
       const double z = fr.particles.position[i].z();
       if (z < r.zone_low_m || z >= r.zone_high_m) continue;
+      const Vec3& x = fr.particles.position[i];
+      const int ci = std::clamp(static_cast<int>(std::floor(x.x() / grid.dx_m)), 0, grid.nx - 1);
+      const int cj = std::clamp(static_cast<int>(std::floor(x.y() / grid.dy_m)), 0, grid.ny - 1);
+      const auto column = static_cast<std::size_t>(cj * grid.nx + ci);
+      column_vz[column] += fr.particles.velocity[i].z();
+      column_rods[column] += 1.0;
       axes.push_back(fr.particles.axis(i));
       u2 += axes.back().z() * axes.back().z();
     }
@@ -209,6 +234,21 @@ ExpansionRun measure_expansion(const fs::path& run_dir, const std::string& label
     eps_predicted.push_back(b.void_fraction);
     r.reynolds = b.reynolds;
     r.chi = b.chi;
+  }
+  r.column_eps_spread = spread_of_means(
+      column_eps, std::vector<double>(columns, static_cast<double>(frames.size()) * static_cast<double>(layers)));
+  r.layer_eps_spread = spread_of_means(
+      layer_eps, std::vector<double>(layers, static_cast<double>(frames.size()) * static_cast<double>(columns)));
+  {
+    double sq = 0.0;
+    std::size_t n = 0;
+    for (std::size_t c = 0; c < columns; ++c) {
+      if (column_rods[c] == 0) continue;
+      const double vz = column_vz[c] / column_rods[c];
+      sq += vz * vz;
+      ++n;
+    }
+    if (n > 0) r.column_rod_vz_rms_m_s = std::sqrt(sq / static_cast<double>(n));
   }
   r.eps_middle = stat_of(eps_middle);
   r.eps_from_height = stat_of(eps_height);
@@ -248,7 +288,7 @@ std::string expansion_csv_header() {
   return "run,superficial_velocity_m_s,drag_voidage_exponent,particles,time_from_s,time_to_s,snapshots,"
          "zone_low_m,zone_high_m,bed_height_m,bed_height_std_m,eps_measured,eps_measured_std,eps_first_half,"
          "eps_second_half,eps_from_height,eps_from_height_std,eps_predicted,eps_predicted_std,relative_difference,"
-         "reynolds,chi,uz2,side_wall_support,floor_support\n";
+         "reynolds,chi,uz2,side_wall_support,floor_support,column_rod_vz_rms_m_s,column_eps_spread,layer_eps_spread\n";
 }
 
 std::string expansion_csv_row(const ExpansionRun& r) {
@@ -259,7 +299,8 @@ std::string expansion_csv_row(const ExpansionRun& r) {
      << r.eps_middle.std_dev << "," << r.eps_middle_first_half << "," << r.eps_middle_second_half << ","
      << r.eps_from_height.mean << "," << r.eps_from_height.std_dev << "," << r.eps_predicted.mean << ","
      << r.eps_predicted.std_dev << "," << r.relative_difference() << "," << r.reynolds << "," << r.chi << ","
-     << r.uz2.mean << "," << r.side_wall_support << "," << r.floor_support << "\n";
+     << r.uz2.mean << "," << r.side_wall_support << "," << r.floor_support << "," << r.column_rod_vz_rms_m_s << ","
+     << r.column_eps_spread << "," << r.layer_eps_spread << "\n";
   return os.str();
 }
 

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <thread>
 
+#include <signal.h>
+
 #include <nlohmann/json.hpp>
 
 #include "fluidbed/io/atomic_file.hpp"
@@ -62,6 +64,22 @@ struct Timed {
   std::string name;
   int threads = 1;
   json summary;
+};
+
+// One busy process beside the run (a shell spin loop, as any other job on a workstation would
+// be), killed when it goes out of scope, also when a benchmark run throws.
+class BusyNeighbour {
+ public:
+  BusyNeighbour() : pid_(spawn_process({"sh", "-c", "while :; do :; done"}, std::nullopt, true)) {}
+  ~BusyNeighbour() {
+    ::kill(pid_, SIGKILL);
+    wait_process(pid_);
+  }
+  BusyNeighbour(const BusyNeighbour&) = delete;
+  BusyNeighbour& operator=(const BusyNeighbour&) = delete;
+
+ private:
+  pid_t pid_;
 };
 
 std::string fixed(double x, int digits) {
@@ -142,7 +160,20 @@ void run_benchmarks(const BenchOptions& options, std::ostream& out) {
     results.push_back({"paper", t, run_case(write_case_config(paper, root / ("paper" + suffix)), root / ("paper" + suffix) / "output", t)});
   }
 
-  // 2. Scaling: the bed tiled n times per axis in a box and grid n times larger, a few CFD steps.
+  // 2. The paper case beside one busy process: the case a workstation always has (issue 12: 2
+  //    threads there must not be slower than 1). Short, as the ratio is what counts.
+  json paper_busy = paper;
+  paper_busy["time"] = {{"end", options.busy_paper_time_s}};
+  if (options.busy_paper_time_s > 0) {
+    BusyNeighbour neighbour;
+    for (const int t : options.threads) {
+      const std::string dir = "paper_busy_t" + std::to_string(t);
+      report("paper case beside one busy process, " + fixed(options.busy_paper_time_s, 3) + " s, " + std::to_string(t) + " thread(s)");
+      results.push_back({"paper_busy", t, run_case(write_case_config(paper_busy, root / dir), root / dir / "output", t)});
+    }
+  }
+
+  // 3. Scaling: the bed tiled n times per axis in a box and grid n times larger, a few CFD steps.
   const int max_threads = *std::max_element(options.threads.begin(), options.threads.end());
   const double cfd_dt = base.at("gas").value("dt", 1e-4);
   for (const int tiles : options.tiles) {
@@ -199,11 +230,24 @@ void run_benchmarks(const BenchOptions& options, std::ostream& out) {
        << fixed(p["wall_time_per_simulated_second_s"].get<double>(), 0) << " s wall per simulated s: 18 s in "
        << fixed(18.0 * p["wall_time_per_simulated_second_s"].get<double>() / 60.0, 1) << " min |\n";
   }
+  for (const int t : options.threads) {
+    const json* p = find("paper_busy", t);
+    if (!p) continue;
+    const auto cfd_steps = p->at("steps").get<std::int64_t>();
+    md << "| paper case beside one busy process | " << t << " | " << fixed(per_step_ms(p->at("wall_time_s").get<double>(), cfd_steps), 2)
+       << " | | " << cfd_steps << " CFD steps |\n";
+  }
   if (options.threads.size() >= 2) {
     const int lo = options.threads.front(), hi = options.threads.back();
     const double speedup = find("paper", lo)->at("wall_time_s").get<double>() / find("paper", hi)->at("wall_time_s").get<double>();
     md << "\nPaper case speed-up, " << hi << " vs " << lo << " thread(s): " << fixed(speedup, 2) << "x (wall time of "
-       << fixed(options.paper_time_s, 3) << " s simulated).\n";
+       << fixed(options.paper_time_s, 3) << " s simulated).";
+    if (find("paper_busy", lo) && find("paper_busy", hi)) {
+      const double busy = find("paper_busy", lo)->at("wall_time_s").get<double>() / find("paper_busy", hi)->at("wall_time_s").get<double>();
+      md << " Beside one busy process: " << fixed(busy, 2) << "x (" << fixed(options.busy_paper_time_s, 3)
+         << " s simulated; below 1: " << hi << " threads slower than " << lo << ").";
+    }
+    md << "\n";
   }
   md << "\n| particles | gas cells | threads | DEM ns per particle-step | gas ns per cell-step | coupling ns per particle per CFD step | "
         "ms per CFD step | peak memory (MiB) |\n|---|---|---|---|---|---|---|---|\n";

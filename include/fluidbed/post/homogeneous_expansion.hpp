@@ -66,6 +66,12 @@ struct ExpansionRun {
   // Time-mean vertical force of the side walls and of the floor on the rods, over the bed's
   // buoyant weight (timeseries.csv; NaN without it).
   double side_wall_support = ExpansionBalance::kNan, floor_support = ExpansionBalance::kNan;
+  // Is the bed as homogeneous as the balance assumes? Over the zone, from the time means of the
+  // window: the rms over the grid's columns of cells of the rods' mean v_z (a steady circulation
+  // shows as columns that rise and columns that fall), the standard deviation over the columns of
+  // their mean eps_f, and over the zone's layers of theirs (grid-pinned dense and loose layers).
+  double column_rod_vz_rms_m_s = ExpansionBalance::kNan;
+  double column_eps_spread = ExpansionBalance::kNan, layer_eps_spread = ExpansionBalance::kNan;
   double relative_difference() const { return eps_middle.mean / eps_predicted.mean - 1.0; }
 };
 

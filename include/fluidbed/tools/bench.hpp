@@ -20,6 +20,7 @@ struct BenchOptions {
   double paper_time_s = 0.2;        // simulated time of the paper-case timing
   double dem_time_s = 0.005;        // of the settled-bed DEM timing
   double gas_time_s = 0.05;         // of the empty-column gas timing
+  double busy_paper_time_s = 0.02;  // of the paper case beside one busy process; 0: not run
   std::filesystem::path peers_script;  // benchmarks/peers/run_peers.sh; empty: no peers
 };
 
