@@ -26,6 +26,7 @@
 #include "fluidbed/post/quicklook.hpp"
 #include "fluidbed/post/run_analysis.hpp"
 #include "fluidbed/tools/sweep.hpp"
+#include "fluidbed/tools/sweep_cluster.hpp"
 #include "fluidbed/record/xdmf.hpp"
 #include "fluidbed/closures/particle_fluid_force.hpp"
 #include "fluidbed/run/config.hpp"
@@ -134,6 +135,81 @@ CLI::Validator one_of(const std::vector<std::string>& names) {
       [=](std::string& value) -> std::string {
         if (std::find(names.begin(), names.end(), value) != names.end()) return {};
         return "got " + shown(value) + "; must be " + expected;
+      },
+      "");
+}
+
+// SLURM's time limit formats (sbatch --time): MINUTES, MINUTES:SECONDS, HOURS:MINUTES:SECONDS,
+// DAYS-HOURS, DAYS-HOURS:MINUTES, DAYS-HOURS:MINUTES:SECONDS; only the first field may exceed
+// its unit. The limit must leave room for the SIGTERM that comes kSlurmSignalMarginS before it,
+// else every task would stop with a checkpoint as soon as it starts.
+std::optional<long long> slurm_time_seconds(const std::string& s) {
+  auto field = [](const std::string& t) -> std::optional<long long> {
+    if (t.empty() || t.size() > 7 || t.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+    return std::stoll(t);
+  };
+  const std::size_t dash = s.find('-');
+  const bool with_days = dash != std::string::npos;
+  const std::optional<long long> days = with_days ? field(s.substr(0, dash)) : 0;
+  std::vector<long long> fields;  // after the days
+  const std::string rest = with_days ? s.substr(dash + 1) : s;
+  for (std::size_t start = 0;;) {
+    const std::size_t colon = rest.find(':', start);
+    const auto f = field(rest.substr(start, colon == std::string::npos ? std::string::npos : colon - start));
+    if (!f) return std::nullopt;
+    fields.push_back(*f);
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  if (!days || fields.size() > 3 || (with_days && fields[0] >= 24)) return std::nullopt;
+  if (std::any_of(fields.begin() + 1, fields.end(), [](long long f) { return f >= 60; })) return std::nullopt;
+  // Without days the fields are M, M:S or H:M:S; after days H, H:M or H:M:S.
+  long long unit = with_days || fields.size() == 3 ? 3600 : 60, seconds = *days * 86400;
+  for (const long long f : fields) {
+    seconds += f * unit;
+    unit /= 60;
+  }
+  return seconds;
+}
+
+CLI::Validator slurm_time() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        const auto seconds = slurm_time_seconds(value);
+        if (!seconds) {
+          return "got " + shown(value) + "; must be a SLURM time limit: MINUTES, MINUTES:SECONDS, HH:MM:SS, "
+                 "DAYS-HH, DAYS-HH:MM or DAYS-HH:MM:SS";
+        }
+        if (*seconds <= fluidbed::kSlurmSignalMarginS) {
+          return "got " + shown(value) + "; must be longer than the " + std::to_string(fluidbed::kSlurmSignalMarginS) +
+                 " s before it at which SIGTERM asks the run to stop with a checkpoint";
+        }
+        return {};
+      },
+      "");
+}
+
+// What goes into an #SBATCH line after "=": one word of letters, digits and `expected` others.
+CLI::Validator sbatch_word(const std::string& others, const std::string& expected) {
+  return CLI::Validator(
+      [=](std::string& value) -> std::string {
+        const bool ok = !value.empty() && std::all_of(value.begin(), value.end(), [&](char c) {
+          return std::isalnum(static_cast<unsigned char>(c)) || others.find(c) != std::string::npos;
+        });
+        return ok ? std::string() : "got " + shown(value) + "; must be " + expected;
+      },
+      "");
+}
+
+// sbatch --mem: a whole number of megabytes, or with a unit K, M, G or T.
+CLI::Validator slurm_memory() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        const std::size_t digits = value.find_first_not_of("0123456789");
+        const bool ok = digits != 0 && !value.empty() && value.size() <= 12 &&
+                        (digits == std::string::npos ||
+                         (digits + 1 == value.size() && std::string("KMGT").find(value[digits]) != std::string::npos));
+        return ok ? std::string() : "got " + shown(value) + "; must be a whole number of megabytes, or with a unit K, M, G or T (e.g. 4G)";
       },
       "");
 }
@@ -573,17 +649,51 @@ int main(int argc, char** argv) {
   bool sweep_no_plots = false, sweep_no_analysis = false;
   CLI::App* sweep = app.add_subcommand("sweep", "Run a base config under a list of overrides, then analyse them together");
   sweep->add_option("sweep_file", sweep_file, "Sweep JSON (format: docs/analysis.md)")->required()->check(CLI::ExistingFile);
-  sweep->add_option("--jobs", sweep_options.jobs, "Runs at the same time (default 1; at most the --threads limit)")
+  CLI::Option* sweep_jobs = sweep->add_option("--jobs", sweep_options.jobs, "Runs at the same time (default 1; at most the --threads limit)")
       ->transform(thread_count());
-  sweep->add_option("--threads", sweep_options.threads,
+  CLI::Option* sweep_threads = sweep->add_option("--threads", sweep_options.threads,
                     "Threads for all runs together, split between the jobs (default: all cores; " + thread_help + ")")
       ->transform(thread_count());
   sweep->add_option("--end", sweep_end, "Simulated end time of every run, s (overrides the sweep's end_time)")
       ->transform(finite_number(0.0, kNone, "s", true));
-  sweep->add_option("--from", sweep_from, "Start of the averaging window, s")->transform(finite_number(0.0, kNone, "s"));
-  sweep->add_option("--to", sweep_to, "End of the averaging window, s")->transform(finite_number(0.0, kNone, "s"));
-  sweep->add_flag("--no-plots", sweep_no_plots, "Write the CSVs only");
-  sweep->add_flag("--no-analysis", sweep_no_analysis, "Only run");
+  CLI::Option* sweep_from_option = sweep->add_option("--from", sweep_from, "Start of the averaging window, s")
+      ->transform(finite_number(0.0, kNone, "s"));
+  CLI::Option* sweep_to_option = sweep->add_option("--to", sweep_to, "End of the averaging window, s")
+      ->transform(finite_number(0.0, kNone, "s"));
+  CLI::Option* sweep_plots = sweep->add_flag("--no-plots", sweep_no_plots, "Write the CSVs only");
+  CLI::Option* sweep_analysis = sweep->add_flag("--no-analysis", sweep_no_analysis, "Only run");
+  std::string sweep_run_name;
+  CLI::Option* sweep_run = sweep->add_option(
+      "--run", sweep_run_name,
+      "Only the run of this name, in this process, as an array task runs it: kept when finished, else resumed or "
+      "started (--threads: its threads; default OMP_NUM_THREADS, else all cores)");
+  bool sweep_slurm = false;
+  fluidbed::SlurmOptions slurm_options;
+  std::string slurm_binary;
+  CLI::Option* slurm = sweep->add_flag(
+      "--slurm", sweep_slurm,
+      "Run nothing; write each run's config, OUTPUT_DIR/commands.txt (a command per run, for any launcher) and "
+      "OUTPUT_DIR/sweep.sbatch (a SLURM job array of them) and print the sbatch command");
+  sweep->add_option("--partition", slurm_options.partition, "SLURM partition(s) (with --slurm; default: the cluster's)")
+      ->check(sbatch_word("_-.,", "a partition name, or several separated by commas"))->needs(slurm);
+  sweep->add_option("--account", slurm_options.account, "SLURM account (with --slurm)")
+      ->check(sbatch_word("_-.", "an account name (letters, digits, _ - .)"))->needs(slurm);
+  sweep->add_option("--time", slurm_options.time,
+                    "Time limit of each task, as sbatch --time, e.g. 12:00:00 or 2-00:00:00 (with --slurm; longer than "
+                    "the " + std::to_string(fluidbed::kSlurmSignalMarginS) + " s before it at which SIGTERM comes)")
+      ->check(slurm_time())->needs(slurm);
+  sweep->add_option("--cpus-per-task", slurm_options.cpus_per_task,
+                    "Cores of each task, the threads of its run (with --slurm; default 1)")
+      ->transform(thread_count())->needs(slurm);
+  sweep->add_option("--mem", slurm_options.memory, "Memory of each task, as sbatch --mem, e.g. 4G (with --slurm)")
+      ->check(slurm_memory())->needs(slurm);
+  sweep->add_option("--fluidbed", slurm_binary,
+                    "The fluidbed binary the tasks run, as the cluster's nodes see it (with --slurm; default: this one, "
+                    "by its absolute path)")
+      ->check(kNonEmptyPath)->needs(slurm);
+  // Each array task is one run with its own cores, and the analysis comes after them all.
+  for (CLI::Option* o : {sweep_jobs, sweep_threads, sweep_run, sweep_analysis}) slurm->excludes(o);
+  for (CLI::Option* o : {sweep_jobs, sweep_from_option, sweep_to_option, sweep_plots, sweep_analysis}) sweep_run->excludes(o);
 
   std::string export_dir, export_format = "all", export_ovito;
   CLI::App* export_cmd = app.add_subcommand("export", "Viewer files of a run: run.xdmf (ParaView) and particles.dump (OVITO)");
@@ -653,6 +763,17 @@ int main(int argc, char** argv) {
       sweep_options.plots = !sweep_no_plots;
       sweep_options.analyze = !sweep_no_analysis;
       sweep_options.log = &std::cout;
+      if (sweep_slurm) {
+        slurm_options.fluidbed = slurm_binary;
+        const fluidbed::ClusterSweep job = fluidbed::write_cluster_sweep(fluidbed::load_sweep(sweep_file), sweep_options, slurm_options);
+        std::cout << "sweep: wrote the configs of " << job.runs << " runs, " << job.commands.string()
+                  << " (a command per run, for any launcher) and " << job.sbatch.string()
+                  << " (a SLURM job array); submit with\n  sbatch " << fluidbed::shell_word(job.sbatch.string())
+                  << "\nand once it has run (submit again after a time-out), in this folder,\n  " << job.gather
+                  << "\nanalyses the runs together (and resumes any that did not finish)\n";
+        return 0;
+      }
+      if (sweep->count("--run") > 0) return fluidbed::exec_sweep_run(fluidbed::load_sweep(sweep_file), sweep_run_name, sweep_options);
       return fluidbed::run_sweep(fluidbed::load_sweep(sweep_file), sweep_options);
     }
     if (export_cmd->parsed()) return export_command(export_dir, export_format, export_ovito);

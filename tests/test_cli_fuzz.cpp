@@ -350,7 +350,14 @@ TEST_F(CliFuzz, Sweep) {
           {"--from", {"0", "0.0001", "1"}, 1, 0.25},
           {"--to", {"0.0001", "0.0002", "1"}, 1, 0.25},
           {"--no-plots", {}, 0},
-          {"--no-analysis", {}, 0}}};
+          {"--no-analysis", {}, 0},
+          {"--run", {"a", "b"}, 1, 0.3},
+          {"--slurm", {}, 0},
+          {"--partition", {"debug", "short,long"}, 1, 0.3},
+          {"--time", {"00:10:00", "2-00", "30"}, 1, 0.3},
+          {"--cpus-per-task", {"1", "2"}, 1, 0.25},
+          {"--mem", {"4G", "500"}, 1, 0.3},
+          {"--fluidbed", {FLUIDBED_BINARY}, 1, 0.3, true}}};
   expect_both_kinds(fuzz(s));
 }
 

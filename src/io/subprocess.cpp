@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -33,6 +34,29 @@ pid_t spawn_process(const std::vector<std::string>& argv, const std::optional<st
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
   return pid;
+}
+
+void exec_process(const std::vector<std::string>& argv, const std::filesystem::path& log_file) {
+  if (argv.empty()) throw std::invalid_argument("exec_process: empty command");
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const int log = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log < 0) throw std::runtime_error("cannot write " + log_file.string() + ": " + std::strerror(errno));
+  std::fflush(nullptr);
+  // Kept (closed by a successful exec) so that a failed exec can report on the real stderr.
+  const int saved_out = ::fcntl(1, F_DUPFD_CLOEXEC, 3), saved_err = ::fcntl(2, F_DUPFD_CLOEXEC, 3);
+  ::dup2(log, 1);
+  ::dup2(log, 2);
+  ::close(log);
+  if (argv[0].find('/') == std::string::npos) ::execvp(args[0], args.data());
+  else ::execv(args[0], args.data());
+  const int error = errno;
+  ::dup2(saved_out, 1);
+  ::dup2(saved_err, 2);
+  ::close(saved_out);
+  ::close(saved_err);
+  throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(error));
 }
 
 int wait_process(pid_t pid) {

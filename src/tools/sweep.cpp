@@ -16,6 +16,7 @@
 #include "fluidbed/post/run_analysis.hpp"
 #include "fluidbed/run/config.hpp"
 #include "fluidbed/io/atomic_file.hpp"
+#include "fluidbed/io/checkpoint.hpp"
 #include "fluidbed/io/subprocess.hpp"
 
 namespace fluidbed {
@@ -163,14 +164,14 @@ void clear_run_folder(const fs::path& folder) {
 
 }  // namespace
 
-int run_sweep(SweepSpec spec, const SweepOptions& o) {
-  std::ostream* log = o.log;
+SweepSpec with_options(SweepSpec spec, const SweepOptions& o) {
   if (o.end_time_s) spec.end_time_s = o.end_time_s;
   if (o.from_s) spec.analysis_from_s = o.from_s;
   if (o.to_s) spec.analysis_to_s = o.to_s;
+  return spec;
+}
 
-  // Every run's config is checked before anything runs: a typo in the fourth run must not
-  // surface hours into the sweep.
+std::vector<nlohmann::json> checked_run_configs(const SweepSpec& spec) {
   std::vector<nlohmann::json> configs;
   for (const auto& run : spec.runs) {
     nlohmann::json c = merged_run_config(spec, run);
@@ -181,26 +182,55 @@ int run_sweep(SweepSpec spec, const SweepOptions& o) {
     }
     configs.push_back(std::move(c));
   }
+  return configs;
+}
+
+SweepAction sweep_run_action(const SweepSpec& spec, const SweepRun& run, const nlohmann::json& merged, std::ostream* log) {
+  const fs::path folder = run_folder(spec, run);
+  const SweepRunState state = sweep_run_state(folder, merged);
+  if (state == SweepRunState::finished) {
+    if (log) *log << "sweep: " << run.name << ": finished earlier, kept (" << folder.string() << ")\n";
+    return SweepAction::keep;
+  }
+  // An interrupted run of the same config continues from its last checkpoint (bit for bit, as if
+  // it had not stopped); without one it starts again.
+  const bool resume = state == SweepRunState::unfinished && fs::exists(folder / kCheckpointFileName);
+  if (log && state == SweepRunState::unfinished) {
+    *log << "sweep: " << run.name << (resume ? ": unfinished, resumed from its checkpoint\n" : ": unfinished, run again\n");
+  }
+  if (log && state == SweepRunState::config_changed) {
+    *log << "sweep: " << run.name << ": its config changed since it ran, run again\n";
+  }
+  return resume ? SweepAction::resume : SweepAction::start;
+}
+
+void write_sweep_input(const fs::path& folder, const nlohmann::json& merged) {
+  write_text_file_atomically(folder / "sweep_input.json", merged.dump(2) + "\n");
+}
+
+std::vector<std::string> prepare_sweep_run(const SweepSpec& spec, const SweepRun& run, const nlohmann::json& merged,
+                                           SweepAction action, int threads, const fs::path& exe) {
+  const fs::path folder = run_folder(spec, run);
+  const bool resume = action == SweepAction::resume;
+  if (!resume) clear_run_folder(folder);
+  fs::create_directories(folder);
+  write_sweep_input(folder, merged);
+  std::vector<std::string> argv{exe.string(), "run", (folder / "sweep_input.json").string(),
+                                resume ? "--resume" : "--output", folder.string()};
+  if (threads > 0) argv.insert(argv.end(), {"--threads", std::to_string(threads)});
+  return argv;
+}
+
+int run_sweep(SweepSpec spec, const SweepOptions& o) {
+  std::ostream* log = o.log;
+  spec = with_options(std::move(spec), o);
+  const std::vector<nlohmann::json> configs = checked_run_configs(spec);
 
   std::vector<std::size_t> pending;
-  std::vector<bool> resume(spec.runs.size(), false);
+  std::vector<SweepAction> actions;
   for (std::size_t i = 0; i < spec.runs.size(); ++i) {
-    const fs::path folder = run_folder(spec, spec.runs[i]);
-    const SweepRunState state = sweep_run_state(folder, configs[i]);
-    if (state == SweepRunState::finished) {
-      if (log) *log << "sweep: " << spec.runs[i].name << ": finished earlier, kept (" << folder.string() << ")\n";
-      continue;
-    }
-    // An interrupted run of the same config continues from its last checkpoint (bit for bit, as if
-    // it had not stopped); without one it starts again.
-    resume[i] = state == SweepRunState::unfinished && fs::exists(folder / "checkpoint.h5");
-    if (log && state == SweepRunState::unfinished) {
-      *log << "sweep: " << spec.runs[i].name << (resume[i] ? ": unfinished, resumed from its checkpoint\n" : ": unfinished, run again\n");
-    }
-    if (log && state == SweepRunState::config_changed) {
-      *log << "sweep: " << spec.runs[i].name << ": its config changed since it ran, run again\n";
-    }
-    pending.push_back(i);
+    actions.push_back(sweep_run_action(spec, spec.runs[i], configs[i], log));
+    if (actions.back() != SweepAction::keep) pending.push_back(i);
   }
 
   const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
@@ -225,13 +255,8 @@ int run_sweep(SweepSpec spec, const SweepOptions& o) {
       const std::size_t i = pending[next++];
       const SweepRun& run = spec.runs[i];
       const fs::path folder = run_folder(spec, run);
-      if (!resume[i]) clear_run_folder(folder);
-      fs::create_directories(folder);
-      write_text_file_atomically(folder / "sweep_input.json", configs[i].dump(2) + "\n");
-      const std::vector<std::string> argv{exe.string(), "run", (folder / "sweep_input.json").string(),
-                                          resume[i] ? "--resume" : "--output", folder.string(), "--threads",
-                                          std::to_string(threads_per_run)};
-      const pid_t pid = spawn_process(argv, folder / "run.log");
+      const pid_t pid = spawn_process(prepare_sweep_run(spec, run, configs[i], actions[i], threads_per_run, exe),
+                                      folder / "run.log");
       running[pid] = {i, Clock::now()};
       if (log) {
         *log << "sweep: " << run.name << ": started (" << threads_per_run << " thread(s), log "
@@ -300,6 +325,29 @@ int run_sweep(SweepSpec spec, const SweepOptions& o) {
     return 1;
   }
   return 0;
+}
+
+int exec_sweep_run(SweepSpec spec, const std::string& name, const SweepOptions& o) {
+  spec = with_options(std::move(spec), o);
+  const auto it = std::find_if(spec.runs.begin(), spec.runs.end(), [&](const SweepRun& r) { return r.name == name; });
+  if (it == spec.runs.end()) {
+    std::string names;
+    for (const auto& r : spec.runs) names += (names.empty() ? "" : ", ") + r.name;
+    throw ConfigError("--run: got \"" + name + "\"; must be a run of " + spec.file.string() + ": " + names);
+  }
+  const std::vector<nlohmann::json> configs = checked_run_configs(spec);
+  const nlohmann::json& merged = configs[static_cast<std::size_t>(it - spec.runs.begin())];
+  const SweepAction action = sweep_run_action(spec, *it, merged, o.log);
+  if (action == SweepAction::keep) return 0;
+  const fs::path folder = run_folder(spec, *it);
+  const std::vector<std::string> argv = prepare_sweep_run(spec, *it, merged, action, o.threads, current_executable());
+  if (o.log) {
+    *o.log << "sweep: " << name << ": started (";
+    if (o.threads > 0) *o.log << o.threads << " thread(s), ";
+    *o.log << "log " << (folder / "run.log").string() << ")\n";
+    o.log->flush();
+  }
+  exec_process(argv, folder / "run.log");
 }
 
 }  // namespace fluidbed
