@@ -114,6 +114,17 @@ TEST(LiquidFluidization, SmallBedExpandsAsTheDragBalancePredicts) {
             << ", middle cells " << r.eps_middle.mean << ", predicted " << r.eps_predicted.mean << " ("
             << 100.0 * diff << " %), halves " << r.eps_middle_first_half << " / " << r.eps_middle_second_half << "\n";
   EXPECT_NEAR(diff, 0.0, 0.03);
+  // The homogeneity measures that decide whether the full check applies: this bed neither
+  // circulates (column means of v_z below the 1 cm/s of scripts/validation/liquid_fluidization.py)
+  // nor sits still (the rods' own v_z fluctuates by millimetres per second); the batch-means error
+  // of the middle-cell difference exists (31 snapshots make 4 batches).
+  std::cout << "column v_z rms " << r.column_rod_vz_rms_m_s << " m/s, rods' v_z std " << r.rod_vz_std_m_s
+            << " m/s, layer spread " << r.layer_eps_spread << ", difference SE " << r.relative_difference_se << "\n";
+  EXPECT_LT(r.column_rod_vz_rms_m_s, 0.01);
+  EXPECT_GT(r.rod_vz_std_m_s, 1e-4);
+  EXPECT_GE(r.batches, 4u);
+  EXPECT_GT(r.relative_difference_se, 0.0);
+  EXPECT_LT(r.relative_difference_se, 0.05);
   fs::remove_all(out);
 }
 

@@ -12,6 +12,7 @@
 #include "fluidbed/io/snapshot.hpp"
 #include "fluidbed/post/bed_diagnostics.hpp"
 #include "fluidbed/post/run_analysis.hpp"
+#include "fluidbed/post/statistics.hpp"
 #include "fluidbed/record/profiles.hpp"
 
 namespace fluidbed {
@@ -197,6 +198,7 @@ ExpansionRun measure_expansion(const fs::path& run_dir, const std::string& label
   const auto layers = static_cast<std::size_t>(r.last_layer - r.first_layer + 1);
   std::vector<double> column_eps(columns, 0.0), column_vz(columns, 0.0), column_rods(columns, 0.0);
   std::vector<double> layer_eps(layers, 0.0);
+  double rod_vz_squares = 0.0;
   for (std::size_t t = 0; t < frames.size(); ++t) {
     const Frame& fr = frames[t];
     double sum = 0.0;
@@ -223,6 +225,7 @@ ExpansionRun measure_expansion(const fs::path& run_dir, const std::string& label
       const int cj = std::clamp(static_cast<int>(std::floor(x.y() / grid.dy_m)), 0, grid.ny - 1);
       const auto column = static_cast<std::size_t>(cj * grid.nx + ci);
       column_vz[column] += fr.particles.velocity[i].z();
+      rod_vz_squares += fr.particles.velocity[i].z() * fr.particles.velocity[i].z();
       column_rods[column] += 1.0;
       axes.push_back(fr.particles.axis(i));
       u2 += axes.back().z() * axes.back().z();
@@ -249,6 +252,28 @@ ExpansionRun measure_expansion(const fs::path& run_dir, const std::string& label
       ++n;
     }
     if (n > 0) r.column_rod_vz_rms_m_s = std::sqrt(sq / static_cast<double>(n));
+    double rods = 0.0;
+    for (double c : column_rods) rods += c;
+    if (rods > 0) r.rod_vz_std_m_s = std::sqrt(rod_vz_squares / rods);
+  }
+  if (frames.size() >= 2) {
+    const double dt = (frames.back().time_s - frames.front().time_s) / static_cast<double>(frames.size() - 1);
+    const double tau = std::max(integrated_autocorrelation_time(eps_middle, dt), integrated_autocorrelation_time(eps_predicted, dt));
+    const BatchPlan plan = plan_batches(tau, dt * static_cast<double>(frames.size()), dt);
+    r.autocorrelation_time_s = tau;
+    if (plan.batches >= 2) {
+      std::vector<double> measured(plan.batches, 0.0), predicted(plan.batches, 0.0);
+      for (std::size_t t = 0; t < frames.size(); ++t) {
+        const auto b = static_cast<std::size_t>(std::floor((frames[t].time_s - frames.front().time_s) / plan.batch_s + 1e-9));
+        if (b >= plan.batches) continue;
+        measured[b] += eps_middle[t];
+        predicted[b] += eps_predicted[t];
+      }
+      const Estimate ratio = ratio_of_batch_sums(measured, predicted);
+      r.relative_difference_se = ratio.standard_error;
+      r.batch_s = plan.batch_s;
+      r.batches = plan.batches;
+    }
   }
   r.eps_middle = stat_of(eps_middle);
   r.eps_from_height = stat_of(eps_height);
@@ -288,7 +313,8 @@ std::string expansion_csv_header() {
   return "run,superficial_velocity_m_s,drag_voidage_exponent,particles,time_from_s,time_to_s,snapshots,"
          "zone_low_m,zone_high_m,bed_height_m,bed_height_std_m,eps_measured,eps_measured_std,eps_first_half,"
          "eps_second_half,eps_from_height,eps_from_height_std,eps_predicted,eps_predicted_std,relative_difference,"
-         "reynolds,chi,uz2,side_wall_support,floor_support,column_rod_vz_rms_m_s,column_eps_spread,layer_eps_spread\n";
+         "reynolds,chi,uz2,side_wall_support,floor_support,column_rod_vz_rms_m_s,column_eps_spread,layer_eps_spread,"
+         "relative_difference_se,autocorrelation_time_s,batch_s,batches,rod_vz_std_m_s\n";
 }
 
 std::string expansion_csv_row(const ExpansionRun& r) {
@@ -300,7 +326,8 @@ std::string expansion_csv_row(const ExpansionRun& r) {
      << r.eps_from_height.mean << "," << r.eps_from_height.std_dev << "," << r.eps_predicted.mean << ","
      << r.eps_predicted.std_dev << "," << r.relative_difference() << "," << r.reynolds << "," << r.chi << ","
      << r.uz2.mean << "," << r.side_wall_support << "," << r.floor_support << "," << r.column_rod_vz_rms_m_s << ","
-     << r.column_eps_spread << "," << r.layer_eps_spread << "\n";
+     << r.column_eps_spread << "," << r.layer_eps_spread << "," << r.relative_difference_se << ","
+     << r.autocorrelation_time_s << "," << r.batch_s << "," << r.batches << "," << r.rod_vz_std_m_s << "\n";
   return os.str();
 }
 

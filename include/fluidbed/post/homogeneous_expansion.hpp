@@ -71,7 +71,13 @@ struct ExpansionRun {
   // shows as columns that rise and columns that fall), the standard deviation over the columns of
   // their mean eps_f, and over the zone's layers of theirs (grid-pinned dense and loose layers).
   double column_rod_vz_rms_m_s = ExpansionBalance::kNan;
+  double rod_vz_std_m_s = ExpansionBalance::kNan;  // of the zone's rods about 0, over rods and snapshots
   double column_eps_spread = ExpansionBalance::kNan, layer_eps_spread = ExpansionBalance::kNan;
+  // Its standard error, from batch means over the window (post/statistics: batches of at least 5
+  // autocorrelation times of the measured and predicted eps series, at least 4 of them).
+  double relative_difference_se = ExpansionBalance::kNan;
+  double autocorrelation_time_s = ExpansionBalance::kNan, batch_s = ExpansionBalance::kNan;
+  std::size_t batches = 0;
   double relative_difference() const { return eps_middle.mean / eps_predicted.mean - 1.0; }
 };
 
