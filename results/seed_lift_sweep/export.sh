@@ -11,7 +11,7 @@ for f in profiles.csv v_z.csv eps_f.csv orientation.csv regime.csv axial_profile
   cp $src/analysis/$f $dst/analysis/
 done
 awk -F, 'NR == 1 || (NR % 10) == 2' $src/analysis/bed_series.csv > $dst/analysis/bed_series.csv
-for r in none_s2017 none_s2018 zdf_s2017 zdf_s2018; do
+for r in none_s2017 none_s2018 none_s2019 zdf_s2017 zdf_s2018 zdf_s2019; do
   mkdir -p $dst/$r
   cp $src/$r/profiles.h5 $src/$r/summary.json $src/$r/config.json $dst/$r/
   awk 'NR == 1 || (NR % 10) == 1' $src/$r/timeseries.csv > $dst/$r/timeseries_every_10th_row.csv
