@@ -30,3 +30,11 @@ add_test(NAME LayerRules.UpwardIncludesFailToCompile
     -DPASSING=layer_probe_dem_includes_core
     -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
 set_tests_properties(LayerRules.UpwardIncludesFailToCompile PROPERTIES TIMEOUT 300)
+
+# The study's claims table (scripts/study/claims.py) decides on tables whose verdicts are known.
+find_program(FLUIDBED_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(FLUIDBED_SYSTEM_PYTHON)
+  add_test(NAME StudyClaims.VerdictsOnSyntheticTables
+    COMMAND ${FLUIDBED_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/study/test_claims.py)
+  set_tests_properties(StudyClaims.VerdictsOnSyntheticTables PROPERTIES TIMEOUT 60)
+endif()

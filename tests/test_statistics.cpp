@@ -9,9 +9,11 @@
 #include <fstream>
 #include <iomanip>
 #include <random>
+#include <sstream>
 
 #include "fluidbed/post/axial_profile.hpp"
 #include "fluidbed/post/bed_diagnostics.hpp"
+#include "fluidbed/post/case_comparison.hpp"
 #include "fluidbed/post/statistics.hpp"
 #include "fluidbed/record/bed_metrics.hpp"
 
@@ -85,6 +87,11 @@ TEST(Statistics, RatioEstimatorReducesToTheMeanWithEqualDenominators) {
   // Particle weighting: a batch with many particles pulls the mean towards its value.
   const Estimate w = ratio_of_batch_sums({10.0, 1.0}, {10.0, 1.0 / 3.0});
   EXPECT_NEAR(w.value, 11.0 / (10.0 + 1.0 / 3.0), 1e-15);
+  // A cell visited in one batch of four has a mean but no measurable batch-to-batch spread.
+  const Estimate once = ratio_of_batch_sums({0.0, 3.0, 0.0, 0.0}, {0.0, 2.0, 0.0, 0.0});
+  EXPECT_DOUBLE_EQ(once.value, 1.5);
+  EXPECT_TRUE(std::isnan(once.standard_error));
+  EXPECT_TRUE(std::isfinite(ratio_of_batch_sums({0.0, 3.0, 1.0, 0.0}, {0.0, 2.0, 1.0, 0.0}).standard_error));
 }
 
 TEST(Statistics, PoolingSeedsAddsTheirSpreadAndTheRuleNeedsTwoErrors) {
@@ -97,10 +104,46 @@ TEST(Statistics, PoolingSeedsAddsTheirSpreadAndTheRuleNeedsTwoErrors) {
   const CaseEstimate one = pool_runs({Estimate{5.0, 0.2, 6}});
   EXPECT_NEAR(one.standard_error, 0.2, 1e-15);
   EXPECT_TRUE(std::isnan(one.seed_spread));
+  // Three seeds of which one reached the cell: the seed spread, and so the error, is unknown.
+  const CaseEstimate lone = pool_runs({Estimate{5.0, 0.2, 6}, Estimate{}, Estimate{}});
+  EXPECT_DOUBLE_EQ(lone.mean, 5.0);
+  EXPECT_EQ(lone.runs, 1u);
+  EXPECT_TRUE(std::isnan(lone.standard_error));
+  EXPECT_FALSE(compare_cases(lone, c).significant);
   // 5 +- 0.2 vs 2 +- 1.0025: 3 > 2 sqrt(0.04 + 1.005) = 2.04 -> real; vs 4.5 +- 0.2: 0.5 < 0.566 -> not.
   EXPECT_TRUE(compare_cases(one, c).significant);
   EXPECT_FALSE(compare_cases(one, pool_runs({Estimate{4.5, 0.2, 6}})).significant);
   EXPECT_FALSE(compare_cases(one, pool_runs({Estimate{4.5, kNaN, 1}})).significant);  // unknown error
+}
+
+TEST(Statistics, ComparisonTableHoldsEveryPairOfCases) {
+  // Three cases on a one-cell profile: v_z 0 +- 0.1, 1 +- 0.1, 0.1 +- 0.1 (the lift models among
+  // themselves are compared too, not only against the reference).
+  std::vector<CaseAnalysis> cases(3);
+  const double v_z[] = {0.0, 1.0, 0.1};
+  for (int k = 0; k < 3; ++k) {
+    cases[k].name = "case" + std::to_string(k);
+    cases[k].layout = ProfileLayout::make(MacGrid(1, 1, 10, Vec3(0.1, 0.1, 1.0)), {0.05}, 0.0, 0.1);
+    CaseEstimate e;
+    e.mean = v_z[k];
+    e.standard_error = 0.1;
+    e.runs = 1;
+    cases[k].v_z_m_s = {e};
+    cases[k].eps_f = cases[k].uz2_minus_third = {CaseEstimate{}};
+  }
+  std::istringstream csv(comparison_csv(cases));
+  std::string line;
+  std::vector<std::string> v_z_rows;
+  while (std::getline(csv, line)) {
+    if (line.find(",v_z_m_s,") != std::string::npos) v_z_rows.push_back(line);
+  }
+  ASSERT_EQ(v_z_rows.size(), 3u);
+  EXPECT_EQ(v_z_rows[0].rfind("case1,case0,", 0), 0u) << v_z_rows[0];
+  EXPECT_EQ(v_z_rows[0].substr(v_z_rows[0].size() - 3), "yes");  // 1 > 2 sqrt(0.02) = 0.28
+  EXPECT_EQ(v_z_rows[1].rfind("case2,case0,", 0), 0u) << v_z_rows[1];
+  EXPECT_EQ(v_z_rows[1].substr(v_z_rows[1].size() - 2), "no");  // 0.1 < 0.28
+  EXPECT_EQ(v_z_rows[2].rfind("case2,case1,", 0), 0u) << v_z_rows[2];
+  EXPECT_EQ(v_z_rows[2].substr(v_z_rows[2].size() - 3), "yes");  // -0.9
 }
 
 TEST(BedDiagnostics, MomentumBalanceWallSharesAndSlugFractionOfASeriesThatCloses) {

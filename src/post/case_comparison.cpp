@@ -127,10 +127,8 @@ std::string comparison_csv(const std::vector<CaseAnalysis>& cases) {
   std::ostringstream os;
   os << std::setprecision(8)
      << "case,reference,quantity,height_m,x_over_width,case_mean,reference_mean,difference,twice_combined_se,significant\n";
-  if (cases.size() < 2) return os.str();
-  const CaseAnalysis& ref = cases.front();
-  auto row = [&](const CaseAnalysis& c, const std::string& q, double z, double x, const CaseEstimate& a,
-                 const CaseEstimate& b) {
+  auto row = [&](const CaseAnalysis& c, const CaseAnalysis& ref, const std::string& q, double z, double x,
+                 const CaseEstimate& a, const CaseEstimate& b) {
     const Difference d = compare_cases(a, b);
     os << c.name << "," << ref.name << "," << q << ",";
     put(os, z);
@@ -139,21 +137,26 @@ std::string comparison_csv(const std::vector<CaseAnalysis>& cases) {
     for (double v : {a.mean, b.mean, d.difference, d.twice_combined_standard_error}) os << ",", put(os, v);
     os << "," << (d.significant ? "yes" : "no") << "\n";
   };
-  for (std::size_t k = 1; k < cases.size(); ++k) {
-    const CaseAnalysis& c = cases[k];
-    const MacGrid& g = c.layout.grid;
-    for (const auto& q : kProfileQuantities) {
-      for (std::size_t h = 0; h < c.layout.heights_m.size(); ++h) {
-        for (int i = 0; i < g.nx; ++i) {
-          const std::size_t s = h * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(i);
-          row(c, q.name, c.layout.heights_m[h], (i + 0.5) / g.nx, (c.*q.pooled)[s], (ref.*q.pooled)[s]);
+  // Every pair, the first case as reference first: a study asks "vs no lift" and also "which lift
+  // model differs from which" (issue 14's claims compare the lift models among themselves).
+  for (std::size_t r = 0; r + 1 < cases.size(); ++r) {
+    const CaseAnalysis& ref = cases[r];
+    for (std::size_t k = r + 1; k < cases.size(); ++k) {
+      const CaseAnalysis& c = cases[k];
+      const MacGrid& g = c.layout.grid;
+      for (const auto& q : kProfileQuantities) {
+        for (std::size_t h = 0; h < c.layout.heights_m.size(); ++h) {
+          for (int i = 0; i < g.nx; ++i) {
+            const std::size_t s = h * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(i);
+            row(c, ref, q.name, c.layout.heights_m[h], (i + 0.5) / g.nx, (c.*q.pooled)[s], (ref.*q.pooled)[s]);
+          }
         }
       }
+      for (std::size_t d = 0; d < c.diagnostics.size() && d < ref.diagnostics.size(); ++d) {
+        row(c, ref, c.diagnostics[d].first.quantity, kNaN, kNaN, c.diagnostics[d].second, ref.diagnostics[d].second);
+      }
+      row(c, ref, "half_solids_height", kNaN, kNaN, c.half_solids_height_m, ref.half_solids_height_m);
     }
-    for (std::size_t d = 0; d < c.diagnostics.size() && d < ref.diagnostics.size(); ++d) {
-      row(c, c.diagnostics[d].first.quantity, kNaN, kNaN, c.diagnostics[d].second, ref.diagnostics[d].second);
-    }
-    row(c, "half_solids_height", kNaN, kNaN, c.half_solids_height_m, ref.half_solids_height_m);
   }
   return os.str();
 }

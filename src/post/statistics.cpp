@@ -75,7 +75,11 @@ Estimate ratio_of_batch_sums(const std::vector<double>& num, const std::vector<d
   }
   if (!(sum_d > 0.0)) return e;
   e.value = sum_n / sum_d;
-  if (batches < 2) return e;
+  // With samples in one batch only, every residual below is zero: the spread between batches
+  // is unknown, not zero (a rarely visited cell would otherwise claim an exact mean).
+  const auto batches_with_samples = std::count_if(den.begin(), den.begin() + static_cast<std::ptrdiff_t>(batches),
+                                                  [](double d) { return d > 0.0; });
+  if (batches_with_samples < 2) return e;
   double sq = 0.0;
   for (std::size_t b = 0; b < batches; ++b) sq += (num[b] - e.value * den[b]) * (num[b] - e.value * den[b]);
   const double bd = static_cast<double>(batches);
@@ -107,7 +111,10 @@ CaseEstimate pool_runs(const std::vector<Estimate>& runs) {
     spread2 /= n - 1.0;
     c.seed_spread = std::sqrt(spread2);
   }
-  if (errors_known) c.standard_error = std::sqrt(sum_se2 / (n * n) + spread2 / n);
+  // Several runs of which only one has a value (a cell only one seed's bed reached): the
+  // seed-to-seed spread is unknown, so is the case's error.
+  const bool spread_known = finite.size() >= 2 || runs.size() < 2;
+  if (errors_known && spread_known) c.standard_error = std::sqrt(sum_se2 / (n * n) + spread2 / n);
   return c;
 }
 

@@ -46,12 +46,14 @@ Estimate mean_of_batches(const std::vector<double>& batch_values);
 // standard error of a ratio estimator: sqrt(sum_b (n_b - R d_b)^2 / (B (B - 1))) / mean(d_b).
 // This is the error of Eq. 15's particle-weighted mean (numerator: sum of v_z, denominator: the
 // particle count) and, with the sample count as denominator, of a time average. Batches with
-// d_b = 0 count (they hold no particle, which is part of the fluctuation).
+// d_b = 0 count (they hold no particle, which is part of the fluctuation); the error is unknown
+// (NaN) unless at least two batches have d_b > 0.
 Estimate ratio_of_batch_sums(const std::vector<double>& numerator, const std::vector<double>& denominator);
 
 // The case mean of several runs (e.g. bed seeds) and its standard error:
 // SE^2 = sum_i SE_i^2 / n^2 + s^2 / n, s^2 the seed-to-seed sample variance of the run values
-// (0 for one run). s^2 already holds part of the within-run noise, so this is conservative: it
+// (0 for one run; the error is unknown when several runs were given but only one has a value).
+// s^2 already holds part of the within-run noise, so this is conservative: it
 // never claims a difference that either error alone would not allow.
 struct CaseEstimate {
   double mean = kNaN;

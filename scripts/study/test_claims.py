@@ -1,0 +1,113 @@
+#!/usr/bin/python3
+"""Checks claims.py's verdicts on synthetic analysis tables (run by ctest as StudyClaims.*).
+
+Four cases on the paper's 10 x cells and three heights, every value with standard error 0.01,
+built so that each checked claim holds, fails, or cannot be decided, and the verdict is asserted.
+"""
+import csv
+import math
+import os
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import claims  # noqa: E402
+
+SE = 0.01
+XS = [(i + 0.5) / 10 for i in range(10)]
+CASES = [claims.NO_LIFT, claims.HOERNER, claims.ZASTAWNY, claims.ZDF]
+
+
+def write_tables(folder, profile, slug):
+    """profile(case, quantity, z, x) -> value (NaN: no sample); slug: case -> (mean, SE)."""
+    with open(os.path.join(folder, "cases_profiles.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["run", "height_m", "x_over_width", "v_z_m_s", "eps_f", "uz2_minus_third",
+                    "v_z_se_m_s", "eps_f_se", "uz2_se", "runs"])
+        for c in CASES:
+            for z in claims.HEIGHTS:
+                for x in XS:
+                    vals = [profile(c, q, z, x) for q in ["v_z_m_s", "eps_f", "uz2_minus_third"]]
+                    w.writerow([c, z, x] + vals + [SE if v == v else math.nan for v in vals] + [2])
+    with open(os.path.join(folder, "comparison.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["case", "reference", "quantity", "height_m", "x_over_width", "case_mean", "reference_mean",
+                    "difference", "twice_combined_se", "significant"])
+        for r, ref in enumerate(CASES):
+            for c in CASES[r + 1:]:
+                for q in ["v_z_m_s", "eps_f", "uz2_minus_third"]:
+                    for z in claims.HEIGHTS:
+                        for x in XS:
+                            a, b = profile(c, q, z, x), profile(ref, q, z, x)
+                            two_se = 2 * math.sqrt(2) * SE if a == a and b == b else math.nan
+                            sig = two_se == two_se and abs(a - b) > two_se
+                            w.writerow([c, ref, q, z, x, a, b, a - b, two_se, "yes" if sig else "no"])
+    with open(os.path.join(folder, "cases_regime.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["case", "quantity", "unit", "mean", "standard_error", "within_run_se", "seed_spread", "runs"])
+        for c in CASES:
+            w.writerow([c, "slug_fraction", "1", slug[c][0], slug[c][1], slug[c][1], 0, 2])
+
+
+def paper_world(c, q, z, x):
+    """Profiles as the paper describes them."""
+    if q == "v_z_m_s":
+        if z == 0.075 and c == claims.ZASTAWNY:
+            return 0.1 if x < 0.5 else -0.1  # claim 4's circulation
+        if c == claims.HOERNER:
+            return 0.0  # claim 5: Hoerner is no lift
+        return 0.0
+    if q == "eps_f":
+        return math.nan if z == 0.245 and x > 0.6 else 0.5  # unsampled cells: unknown errors
+    return 0.0
+
+
+def main():
+    failures = []
+
+    def expect(number, want, folder, **kw):
+        got = {c.number: c for c in [claims.claim_4(claims.Study(folder)), claims.claim_5(claims.Study(folder)),
+                                     claims.claim_7(claims.Study(folder)), claims.claim_12(claims.Study(folder))]}[number]
+        if got.verdict != want:
+            failures.append(f"claim {number}: {got.verdict}, expected {want} ({kw}); evidence: {got.evidence}")
+
+    no_slugs = {c: (0.0, 0.0) for c in CASES}
+    with tempfile.TemporaryDirectory() as d:
+        write_tables(d, paper_world, no_slugs)
+        expect(4, "agree", d)
+        expect(5, "agree", d)
+        expect(7, "agree", d)  # 6 known cells per pair, none differs
+        expect(12, "agree", d)
+    with tempfile.TemporaryDirectory() as d:
+        # Hoerner lifts v_z by 5 SE in three cells at 0.155 m; Zastawny circulates the other way; no lift slugs.
+        def world(c, q, z, x):
+            if q == "v_z_m_s" and c == claims.HOERNER and z == 0.155 and x < 0.3:
+                return 0.05
+            if q == "v_z_m_s" and c == claims.ZASTAWNY and z == 0.075:
+                return -0.1 if x < 0.5 else 0.1
+            return paper_world(c, q, z, x)
+        write_tables(d, world, dict(no_slugs, **{claims.NO_LIFT: (0.3, 0.05)}))
+        expect(4, "disagree", d)
+        expect(5, "disagree", d)
+        expect(12, "disagree", d)
+    with tempfile.TemporaryDirectory() as d:
+        # One differing cell is not a differing profile (chance gives it 37 % of the time); a
+        # profile with no known cell decides nothing; a slug fraction under 2 SE is no slugging.
+        def world(c, q, z, x):
+            if q == "v_z_m_s" and c == claims.HOERNER and z == 0.075 and x < 0.1:
+                return 0.05
+            if q == "v_z_m_s" and c == claims.ZASTAWNY and z == 0.075:
+                return math.nan
+            return paper_world(c, q, z, x)
+        write_tables(d, world, dict(no_slugs, **{claims.NO_LIFT: (0.05, 0.03)}))
+        expect(4, "inconclusive", d)
+        expect(5, "agree", d)
+        expect(12, "agree", d)
+    for f in failures:
+        print("FAIL", f)
+    print(f"{'FAILED' if failures else 'passed'}: claims.py verdicts on synthetic tables")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
