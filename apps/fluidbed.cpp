@@ -21,6 +21,7 @@
 #include <optional>
 
 #include "fluidbed/tools/bench.hpp"
+#include "fluidbed/post/case_comparison.hpp"
 #include "fluidbed/post/homogeneous_expansion.hpp"
 #include "fluidbed/post/ovito_dump.hpp"
 #include "fluidbed/post/quicklook.hpp"
@@ -398,6 +399,7 @@ struct AnalyzeArgs {
   std::vector<std::string> run_dirs;
   double from = -1.0, to = -1.0;
   std::vector<double> heights, row_y;
+  std::vector<std::string> cases;
   std::string source = "auto", out;
   bool no_plots = false;
 };
@@ -423,11 +425,21 @@ int analyze_command(const AnalyzeArgs& a) {
     throw UsageError("--row-y: expected Y_MIN Y_MAX with Y_MAX > Y_MIN, got " + number_text(a.row_y[0]) + " " +
                      number_text(a.row_y[1]));
   }
+  if (!a.cases.empty() && a.cases.size() != a.run_dirs.size()) {
+    throw UsageError("--case: " + std::to_string(a.cases.size()) + " name(s) for " + std::to_string(a.run_dirs.size()) +
+                     " run folder(s); expected one case name per run folder, in the same order");
+  }
+  for (const auto& c : a.cases) {
+    if (c.empty() || !is_csv_safe_name(c)) {
+      throw UsageError("--case: \"" + c + "\": expected a non-empty name without commas, quotes or line breaks");
+    }
+  }
   std::vector<RunAnalysis> runs;
-  for (const auto& d : a.run_dirs) {
-    const fs::path dir = fs::path(d).lexically_normal();
+  for (std::size_t i = 0; i < a.run_dirs.size(); ++i) {
+    const fs::path dir = fs::path(a.run_dirs[i]).lexically_normal();
     const std::string label = (dir.filename().empty() ? dir.parent_path() : dir).filename().string();
     runs.push_back(analyze_run(dir, label, o));
+    if (!a.cases.empty()) runs.back().case_name = a.cases[i];
   }
   const fs::path out = a.out.empty() ? fs::path(a.run_dirs.front()) / "analysis" : fs::path(a.out);
   const AnalysisOutputs written = write_analysis(runs, out, !a.no_plots);
@@ -633,6 +645,9 @@ int main(int argc, char** argv) {
                       "auto (profiles.h5 when it covers the request, else the snapshots), online or snapshots")
       ->check(CLI::IsMember({"auto", "online", "snapshots"}));
   analyze->add_option("--out", analyze_args.out, "Output folder (default: RUN_DIR/analysis)")->check(kNonEmptyPath);
+  analyze->add_option("--case", analyze_args.cases,
+                      "Case of each run folder, in order (runs of one case are pooled as bed seeds and every case is "
+                      "compared with the first; default: each run its own case)");
   analyze->add_flag("--no-plots", analyze_args.no_plots, "Write the CSVs only");
 
   ExpansionArgs expansion_args;

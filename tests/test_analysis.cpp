@@ -287,6 +287,35 @@ TEST_F(ShortCoupledRun, AnalyzeWritesTheFigureCsvs) {
   EXPECT_NE(text.find("ends at 0.04 s"), std::string::npos) << text;
 }
 
+// --case pools run folders as seeds of one case: the same run given twice is a case of two runs
+// with its own mean and no seed spread; a count that does not match, or a name that cannot be a
+// CSV cell, is a one-line usage error (exit 2).
+TEST_F(ShortCoupledRun, AnalyzeCasePoolsRunFoldersAsSeeds) {
+  std::string text;
+  const fs::path pooled = out().parent_path() / "pooled";
+  ASSERT_EQ(run_command(std::string(FLUIDBED_BINARY) + " analyze " + out().string() + " " + out().string() +
+                            " --case same same --no-plots --out " + pooled.string(), &text), 0) << text;
+  const CsvTable cases = read_csv_table(pooled / "cases_profiles.csv");
+  const CsvTable runs = read_csv_table(pooled / "profiles.csv");
+  ASSERT_EQ(cases.column("runs").size(), 8u);  // one case x 2 heights x 4 cells
+  bool compared = false;
+  for (std::size_t i = 0; i < cases.column("runs").size(); ++i) {
+    const double eps = runs.column("eps_f")[i];
+    if (!std::isfinite(eps)) continue;
+    EXPECT_EQ(cases.column("runs")[i], 2.0);
+    EXPECT_NEAR(cases.column("eps_f")[i], eps, 1e-12);
+    EXPECT_NEAR(cases.column("eps_f_seed_spread")[i], 0.0, 1e-12);
+    compared = true;
+  }
+  EXPECT_TRUE(compared);
+  EXPECT_EQ(run_command(std::string(FLUIDBED_BINARY) + " analyze " + out().string() + " " + out().string() +
+                            " --case one --out " + pooled.string(), &text), 2);
+  EXPECT_NE(text.find("--case: 1 name(s) for 2 run folder(s)"), std::string::npos) << text;
+  EXPECT_EQ(run_command(std::string(FLUIDBED_BINARY) + " analyze " + out().string() + " --case 'a,b' --out " +
+                            pooled.string(), &text), 2);
+  EXPECT_NE(text.find("without commas"), std::string::npos) << text;
+}
+
 // Every dataset the XDMF names exists with the named shape. The XML is parsed by Python's expat
 // (scripts/check_xdmf.py, standard library only), an independent reader; the datasets are checked
 // here through the HDF5 C API.

@@ -332,6 +332,7 @@ TEST_F(CliFuzz, Analyze) {
           {"--heights", {"0.01", "0.02", "0", "100"}, -1, 0.2},
           {"--row-y", {"0", "0.01", "0.03", "0.02"}, 2, 0.2},
           {"--source", {"auto", "online", "snapshots"}, 1, 0.2},
+          {"--case", {"A", "B", "a,b", ""}, -1, 0.2},
           {"--out", {(dir_ / "analysis_out").string()}, 1, 0.3, true},
           {"--no-plots", {}, 0}}};
   expect_both_kinds(fuzz(s));

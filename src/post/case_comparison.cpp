@@ -8,6 +8,8 @@
 
 namespace fluidbed {
 
+bool is_csv_safe_name(const std::string& name) { return name.find_first_of(",\"\n\r") == std::string::npos; }
+
 namespace {
 
 struct ProfileQuantity {

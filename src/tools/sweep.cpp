@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "fluidbed/post/case_comparison.hpp"
 #include "fluidbed/post/run_analysis.hpp"
 #include "fluidbed/run/config.hpp"
 #include "fluidbed/io/atomic_file.hpp"
@@ -97,9 +98,8 @@ SweepSpec load_sweep(const fs::path& file) {
       if (!names.insert(run.name).second) r.fail("name", "\"" + run.name + "\" is used twice");
       run.label = r.string("label", run.name);
       run.case_name = r.string("case", run.label);
-      // Both become CSV cells and column names, written unquoted.
       for (const auto& [key, text] : {std::pair<const char*, const std::string&>{"label", run.label}, {"case", run.case_name}}) {
-        if (text.find_first_of(",\"\n\r") != std::string::npos) {
+        if (!is_csv_safe_name(text)) {
           r.fail(key, "\"" + text + "\": no commas, quotes or line breaks (it names a CSV column)");
         }
       }

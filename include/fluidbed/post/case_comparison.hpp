@@ -21,6 +21,10 @@ struct CaseAnalysis {
   CaseEstimate half_solids_height_m;
 };
 
+// Whether a run label or case name can be a CSV cell and column name as the analysis writes them
+// (unquoted): no commas, quotes or line breaks.
+bool is_csv_safe_name(const std::string& name);
+
 // Cases in the order their first run appears. The runs must share the profile layout.
 std::vector<CaseAnalysis> pool_cases(const std::vector<RunAnalysis>& runs);
 
