@@ -121,6 +121,18 @@ def vs_zero(values, xs=None):
     return tally(rows, xs)
 
 
+def differing_profiles(claim, study, pairs, quantities, heights):
+    """How many (pair, quantity, height) profiles differ; each tally goes into the claim's evidence."""
+    n = 0
+    for case, ref in pairs:
+        for q in quantities:
+            for z in heights:
+                t = tally(study.pair(case, ref, q, z))
+                claim.say(f"{case} vs {ref}, {q} at {z} m: {describe(t)}")
+                n += t["up"] + t["down"] >= MIN_CELLS
+    return n
+
+
 class Claim:
     def __init__(self, number, text):
         self.number, self.text, self.verdict, self.evidence = number, text, "inconclusive", []
@@ -213,12 +225,7 @@ def claim_5(s):
     c = Claim(5, "Hoerner is close to no lift in v_z and in void fraction")
     if missing(c, s, [NO_LIFT, HOERNER]):
         return c
-    differs = 0
-    for q in ["v_z_m_s", "eps_f"]:
-        for z in HEIGHTS:
-            t = tally(s.pair(HOERNER, NO_LIFT, q, z))
-            c.say(f"Hoerner vs no lift, {q} at {z} m: {describe(t)}")
-            differs += t["up"] + t["down"] >= MIN_CELLS
+    differs = differing_profiles(c, s, [(HOERNER, NO_LIFT)], ["v_z_m_s", "eps_f"], HEIGHTS)
     decide(c, differs == 0, differs > 0)
     return c
 
@@ -249,13 +256,9 @@ def claim_7(s):
     c = Claim(7, "At z = 0.245 m the void-fraction profiles of all four are indistinguishable")
     if missing(c, s, [NO_LIFT] + LIFT_MODELS):
         return c
-    differs = 0
     cases = [NO_LIFT] + LIFT_MODELS
-    for i, a in enumerate(cases):
-        for b in cases[i + 1:]:
-            t = tally(s.pair(b, a, "eps_f", 0.245))
-            c.say(f"{b} vs {a}, eps_f at 0.245 m: {describe(t)}")
-            differs += t["up"] + t["down"] >= MIN_CELLS
+    pairs = [(b, a) for i, a in enumerate(cases) for b in cases[i + 1:]]
+    differs = differing_profiles(c, s, pairs, ["eps_f"], [0.245])
     decide(c, differs == 0, differs > 0)
     return c
 
