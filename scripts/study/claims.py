@@ -14,6 +14,7 @@ at the 2-SE level chance alone gives this about 8 % of the time (1 cell: 37 %).
 
 Usage:
   /usr/bin/python3 scripts/study/claims.py ANALYSIS_DIR [--windows EARLY_DIR LATE_DIR] [--markdown]
+  /usr/bin/python3 scripts/study/claims.py ANALYSIS_DIR --significance
 
 --windows: two analyses of the same runs over consecutive windows (e.g. `fluidbed analyze ... --from 5
 --to 11.5 --out EARLY` and `--from 11.5 --to 18 --out LATE`) for claim 11 (a steady state after 5 s).
@@ -353,13 +354,37 @@ def claim_12(s):
     return c
 
 
+def significance_table(s):
+    """Markdown: per quantity and height, for each lift model, the x cells that differ from no lift."""
+    models = [m for m in LIFT_MODELS if m in s.cases]
+    lines = ["| quantity | z (m) | " + " | ".join(f"{m} vs no lift" for m in models) + " |",
+             "|---|---|" + "---|" * len(models)]
+    for q in ["v_z_m_s", "eps_f", "uz2_minus_third"]:
+        for z in HEIGHTS:
+            cells = []
+            for m in models:
+                t = tally(s.pair(m, NO_LIFT, q, z))
+                text = f"{t['up'] + t['down']} of {t['known']}"
+                if t["where"]:
+                    text += f" ({t['where']})"
+                cells.append(text)
+            lines.append(f"| {q} | {z} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("analysis_dir")
     p.add_argument("--windows", nargs=2, metavar=("EARLY_DIR", "LATE_DIR"))
     p.add_argument("--markdown", action="store_true", help="print the table as Markdown")
+    p.add_argument("--significance", action="store_true",
+                   help="print only the significance table: per quantity, height and model, the x cells that "
+                        "differ from no lift (x/W and the sign)")
     a = p.parse_args()
     s = Study(a.analysis_dir)
+    if a.significance:
+        print(significance_table(s))
+        return
     claims = [claim_1(s), claim_2(s), claim_3(s), claim_4(s), claim_5(s), claim_6(s), claim_7(s), claim_8(s),
               claim_9(s), claim_10(s), claim_11(s, a.windows), claim_12(s)]
     print(f"cases in {a.analysis_dir}: {', '.join(s.cases)}")

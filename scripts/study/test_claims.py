@@ -79,10 +79,10 @@ def main():
         expect(7, "agree", d)  # 6 known cells per pair, none differs
         expect(12, "agree", d)
     with tempfile.TemporaryDirectory() as d:
-        # Hoerner lifts v_z by 5 SE in three cells at 0.155 m; Zastawny circulates the other way; no lift slugs.
+        # Hoerner's v_z differs by 5 SE in three cells at 0.155 m (two up, one down); Zastawny circulates the other way; no lift slugs.
         def world(c, q, z, x):
             if q == "v_z_m_s" and c == claims.HOERNER and z == 0.155 and x < 0.3:
-                return 0.05
+                return 0.05 if x < 0.2 else -0.05
             if q == "v_z_m_s" and c == claims.ZASTAWNY and z == 0.075:
                 return -0.1 if x < 0.5 else 0.1
             return paper_world(c, q, z, x)
@@ -90,6 +90,10 @@ def main():
         expect(4, "disagree", d)
         expect(5, "disagree", d)
         expect(12, "disagree", d)
+        table = claims.significance_table(claims.Study(d))
+        row = next(line for line in table.splitlines() if line.startswith("| v_z_m_s | 0.155 |"))
+        if row.split(" | ")[2] != "3 of 10 (0.05+ 0.15+ 0.25-)":
+            failures.append(f"significance table: Hoerner's v_z at 0.155 m reads {row!r}")
     with tempfile.TemporaryDirectory() as d:
         # One differing cell is not a differing profile (chance gives it 37 % of the time); a
         # profile with no known cell decides nothing; a slug fraction under 2 SE is no slugging.
