@@ -34,8 +34,8 @@ std::string cases_profiles_csv(const std::vector<CaseAnalysis>& cases);
 // cases_regime.csv: case,quantity,unit,mean,standard_error,within_run_se,seed_spread,runs
 std::string cases_regime_csv(const std::vector<CaseAnalysis>& cases);
 // comparison.csv: every pair of cases (those against the first case first, then against the
-// second, ...), per quantity, height and x cell, and per scalar diagnostic: case,reference,quantity,height_m,x_over_width,case_mean,reference_mean,difference,
-// twice_combined_se,significant
+// second, ...), per quantity, height and x cell, and per scalar diagnostic: case,reference,
+// quantity,height_m,x_over_width,case_mean,reference_mean,difference,twice_combined_se,significant
 std::string comparison_csv(const std::vector<CaseAnalysis>& cases);
 // A short table a person can read: per quantity and height, how many x cells differ and where.
 void print_comparison(std::ostream& os, const std::vector<CaseAnalysis>& cases);
