@@ -57,7 +57,7 @@ def main():
     heights = sorted({float(r["height_m"]) for rows in runs.values() for r in rows})
     first = next(iter(runs.values()))[0]
     window = (f"t = {num(first['time_from_s']):g} to {num(first['time_to_s']):g} s" if "time_from_s" in first
-              else f"{first.get('runs', '?')} run(s) per case")
+              else "runs per case: " + ", ".join(f"{name} {rows[0].get('runs', '?')}" for name, rows in runs.items()))
     for column, name, ylabel, title, zero_line, se_column in QUANTITIES:
         fig, axes = plt.subplots(1, len(heights), figsize=(4.0 * len(heights), 3.4), sharey=True, squeeze=False)
         for ax, z in zip(axes[0], heights):
