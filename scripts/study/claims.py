@@ -10,7 +10,7 @@ against zero with that case's standard error from cases_profiles.csv. Cells whos
 (too few batches, or a value from one seed only) are skipped and counted.
 
 A profile (10 x cells) "differs" when at least 2 of its known cells differ: with independent cells
-at the 2-SE level chance alone gives this about 8 % of the time (1 cell: 37 %).
+at the 2-SE level chance alone gives this about 7 % of the time (1 cell: 37 %).
 
 Usage:
   /usr/bin/python3 scripts/study/claims.py ANALYSIS_DIR [--windows EARLY_DIR LATE_DIR] [--markdown]
