@@ -270,12 +270,12 @@ def claim_8(s):
     if not present:
         c.say("no case")
         return c
-    above = below = cells = 0
+    above = below = 0
     for m in present:
         for z in HEIGHTS[:2]:
             t = vs_zero(s.profile(m, "uz2_minus_third", z), [0.05, WALL_X])
             c.say(f"{m}, u_z^2 - 1/3 vs 0 at the two wall cells, {z} m: {describe(t)}")
-            above, below, cells = above + t["up"], below + t["down"], cells + t["known"]
+            above, below = above + t["up"], below + t["down"]
     # A counterexample decides with some models run; agreement needs all four.
     all_run = not missing(c, s, [NO_LIFT] + LIFT_MODELS)
     decide(c, all_run and above == 2 * 2 * 4 and below == 0, below > 0)
