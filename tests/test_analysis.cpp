@@ -316,6 +316,47 @@ TEST_F(ShortCoupledRun, AnalyzeCasePoolsRunFoldersAsSeeds) {
   EXPECT_NE(text.find("without commas"), std::string::npos) << text;
 }
 
+// The small results a study commits (config.json, summary.json, profiles.h5, timeseries.csv) are
+// enough to redo its profiles and time-series measures, even where the bed file the config names is
+// gone: the same numbers as from the whole run folder, and no axial profile (it needs snapshots).
+TEST_F(ShortCoupledRun, KeptResultsFolderGivesTheSameProfilesAndSeriesMeasures) {
+  const fs::path kept = *dir_ / "kept";
+  fs::remove_all(kept);
+  fs::create_directories(kept);
+  for (const char* f : {"summary.json", "profiles.h5", "timeseries.csv"}) fs::copy_file(out() / f, kept / f);
+  nlohmann::json config;
+  std::ifstream(out() / "config.json") >> config;
+  config["particles"]["initial"] = {{"type", "hdf5"}, {"file", (*dir_ / "moved_away" / "initial.h5").string()}};
+  std::ofstream(kept / "config.json") << config.dump();
+
+  AnalyzeOptions online;
+  online.source = ProfileSource::online;
+  const RunAnalysis whole = analyze_run(out(), "whole", online);
+  const RunAnalysis part = analyze_run(kept, "kept", AnalyzeOptions{});
+  EXPECT_EQ(part.profile_source, "profiles.h5");
+  EXPECT_EQ(part.to_s, whole.to_s);
+  ASSERT_EQ(part.profiles.particle_samples, whole.profiles.particle_samples);
+  ASSERT_EQ(part.profiles.eps_f.size(), whole.profiles.eps_f.size());
+  for (std::size_t s = 0; s < whole.profiles.eps_f.size(); ++s) {
+    EXPECT_EQ(part.profiles.eps_f[s], whole.profiles.eps_f[s]);
+    if (whole.profiles.particle_samples[s] > 0) EXPECT_EQ(part.profiles.v_z_m_s[s], whole.profiles.v_z_m_s[s]);
+  }
+  ASSERT_TRUE(whole.bed.has_pressure_drop);
+  EXPECT_EQ(part.bed.pressure_drop_pa.mean, whole.bed.pressure_drop_pa.mean);
+  EXPECT_EQ(part.bed.bed_weight_per_area_pa, whole.bed.bed_weight_per_area_pa);  // particle count from summary.json
+  EXPECT_GT(whole.axial.snapshots, 0u);
+  EXPECT_EQ(part.axial.snapshots, 0u);
+  bool said = false;
+  for (const auto& n : part.notes) said = said || n.find("kept results folder") != std::string::npos;
+  EXPECT_TRUE(said);
+
+  AnalyzeOptions offline;
+  offline.source = ProfileSource::snapshots;
+  EXPECT_THROW(analyze_run(kept, "kept", offline), std::runtime_error);
+  fs::remove(kept / "profiles.h5");
+  EXPECT_THROW(analyze_run(kept, "kept", AnalyzeOptions{}), std::runtime_error);
+}
+
 // Every dataset the XDMF names exists with the named shape. The XML is parsed by Python's expat
 // (scripts/check_xdmf.py, standard library only), an independent reader; the datasets are checked
 // here through the HDF5 C API.

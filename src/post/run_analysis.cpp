@@ -38,7 +38,7 @@ Config load_run_config(const fs::path& run_dir) {
     }
   }
   try {
-    return parse_config(j, run_dir.string());
+    return parse_config(j, run_dir.string(), InitialFile::need_not_exist);
   } catch (const ConfigError& e) {
     throw std::runtime_error(file.string() + ": " + e.what());
   }
@@ -56,6 +56,25 @@ std::int64_t particle_count(const fs::path& p) {
   if (!h5::has_link(f.id(), "particles")) return 0;
   h5::Handle g = h5::open_group(f.id(), "particles", p.string());
   return h5::read_int64_attribute(g.id(), "count", p.string());
+}
+
+// A kept run folder (config.json, summary.json, profiles.h5, timeseries.csv; the snapshots and
+// initial.h5 left behind) still knows its particle count from summary.json.
+std::int64_t particle_count_from_summary(const fs::path& run_dir) {
+  const fs::path file = run_dir / "summary.json";
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(run_dir.string() + ": no snapshots, no initial.h5 and no summary.json: the particle count is unknown");
+  try {
+    return nlohmann::json::parse(in).at("particles").get<std::int64_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(file.string() + ": no particle count (key \"particles\"): " + e.what());
+  }
+}
+
+double last_profile_time_s(const ProfileAccumulator& acc) {
+  double last = -std::numeric_limits<double>::infinity();
+  for (const auto& b : acc.blocks()) last = std::max(last, b.sums.time_last_s);
+  return last;
 }
 
 std::string number(double v) {
@@ -109,8 +128,21 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
     throw std::runtime_error(run_dir.string() + ": the profiles need a coupled run (gas and particles)");
   }
   const auto series = run_snapshot_series(run_dir);
-  if (series.empty()) throw std::runtime_error(run_dir.string() + ": no snapshots/ and no final.h5: the run has not produced output yet");
-  const double end = snapshot_time(series.back());
+  const fs::path online_file = run_dir / kProfilesFileName;
+  // Without snapshots, a kept results folder: profiles.h5 is then the whole record of the profiles.
+  const bool kept_folder = series.empty() && fs::exists(online_file);
+  if (series.empty() && !kept_folder) {
+    throw std::runtime_error(run_dir.string() + ": no snapshots/, no final.h5 and no " + kProfilesFileName +
+                             ": the run has not produced output yet");
+  }
+  if (kept_folder && o.source == ProfileSource::snapshots) {
+    throw std::runtime_error("--source snapshots: " + run_dir.string() + " has no snapshots (only " + kProfilesFileName + ")");
+  }
+  const double end = kept_folder ? last_profile_time_s(ProfileAccumulator::read(online_file)) : snapshot_time(series.back());
+  if (kept_folder) {
+    r.notes.push_back("no snapshots (a kept results folder): profiles from " + std::string(kProfilesFileName) +
+                      ", no axial solids profile or half height");
+  }
 
   r.from_s = o.from_s.value_or(config.analysis.from_s);
   r.to_s = o.to_s ? *o.to_s : config.analysis.to_s.value_or(end);
@@ -135,15 +167,13 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
   std::optional<ProfileSums> sums;
   std::vector<ProfileSums> blocks;  // the time blocks the sums are made of, for the batch means
   double block_s = config.analysis.block_s;
-  const fs::path online_file = run_dir / kProfilesFileName;
   if (o.source != ProfileSource::snapshots) {
     std::string why_not;
     if (!fs::exists(online_file)) {
       why_not = "no " + online_file.string();
     } else {
       const ProfileAccumulator acc = ProfileAccumulator::read(online_file);
-      double last = -std::numeric_limits<double>::infinity();
-      for (const auto& b : acc.blocks()) last = std::max(last, b.sums.time_last_s);
+      const double last = last_profile_time_s(acc);
       if (!acc.layout().same_cells(layout)) {
         why_not = online_file.string() + " was accumulated for other heights or another row";
       } else if (r.to_s >= end - 1e-9 && last < end - acc.sample_interval_s() - 1e-9) {
@@ -188,9 +218,11 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
     r.timeseries = read_csv_table(ts);
     r.has_timeseries = r.timeseries.has("time_s");
     if (r.has_timeseries) {
-      const fs::path first = fs::exists(run_dir / "initial.h5") ? run_dir / "initial.h5" : series.front();
+      const std::int64_t particles = fs::exists(run_dir / "initial.h5") ? particle_count(run_dir / "initial.h5")
+                                     : kept_folder                      ? particle_count_from_summary(run_dir)
+                                                                        : particle_count(series.front());
       BedReference reference;
-      reference.bed_weight_per_area_pa = buoyant_bed_weight_per_area(config, static_cast<std::size_t>(particle_count(first)));
+      reference.bed_weight_per_area_pa = buoyant_bed_weight_per_area(config, static_cast<std::size_t>(particles));
       reference.gas_head_pa = gas_head_between_taps_pa(config);
       reference.cross_section_m2 = config.box_m.x() * config.box_m.y();
       reference.granule_s = block_s;
@@ -214,7 +246,10 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
                       number(r.bed.batches.autocorrelation_time_s) + " s): the standard errors may be too small");
   }
   r.axial = axial_solids_profile(series, grid, r.from_s, r.to_s, r.bed.batches);
-  if (r.has_timeseries && !r.timeseries.has(kSlugIndicatorColumn)) {
+  if (r.has_timeseries && !r.timeseries.has(kSlugIndicatorColumn) && kept_folder) {
+    r.notes.push_back(std::string("timeseries.csv has no ") + kSlugIndicatorColumn +
+                      " column and there are no snapshots: no slug fraction");
+  } else if (r.has_timeseries && !r.timeseries.has(kSlugIndicatorColumn)) {
     // Runs from before the time series had the indicator: the same indicator on the snapshots.
     std::vector<double> times, indicator;
     for (const auto& path : series) {
@@ -227,7 +262,7 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
     r.notes.push_back("slug fraction from the " + std::to_string(times.size()) +
                       " snapshots in the window (timeseries.csv has no " + kSlugIndicatorColumn + " column)");
   }
-  if (r.axial.snapshots < 2 * kMinimumBatches) {
+  if (!kept_folder && r.axial.snapshots < 2 * kMinimumBatches) {
     r.notes.push_back(std::to_string(r.axial.snapshots) + " snapshots in the window: the axial solids profile "
                       "needs a finer output.snapshot_interval for a standard error");
   }

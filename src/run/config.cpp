@@ -66,7 +66,7 @@ void check_region_in_box(const ConfigReader& region, const Vec3& lo, const Vec3&
 }
 
 InitialConfig parse_initial(const ConfigReader& init, const Vec3& box, const Spherocylinder& shape,
-                            const Vec3& gravity) {
+                            const Vec3& gravity, InitialFile initial_file) {
   InitialConfig out;
   const std::string type = init.choice("type", {"generate", "hdf5", "csv"}, "generate");
   if (type == "generate") {
@@ -106,7 +106,7 @@ InitialConfig parse_initial(const ConfigReader& init, const Vec3& box, const Sph
   } else {
     out.kind = type == "hdf5" ? InitialKind::Hdf5 : InitialKind::Csv;
     out.file = init.string("file");
-    if (!std::filesystem::exists(out.file)) {
+    if (initial_file == InitialFile::must_exist && !std::filesystem::exists(out.file)) {
       init.fail("file", "no such file: " + out.file.string());
     }
     out.settle.enabled = false;
@@ -117,7 +117,7 @@ InitialConfig parse_initial(const ConfigReader& init, const Vec3& box, const Sph
 
 }  // namespace
 
-Config parse_config(const nlohmann::json& j, const std::string& default_output_dir) {
+Config parse_config(const nlohmann::json& j, const std::string& default_output_dir, InitialFile initial_file) {
   Config config;
   config.source = j;
   const ConfigReader root(j, "");
@@ -144,7 +144,7 @@ Config parse_config(const nlohmann::json& j, const std::string& default_output_d
       }
     }
     config.initial = parse_initial(particles.optional_child("initial"), config.box_m, config.shape,
-                                   config.gravity_m_s2);
+                                   config.gravity_m_s2, initial_file);
     config.frozen_particles = particles.boolean("frozen", false);
     particles.reject_unknown_keys();
 

@@ -39,9 +39,12 @@ struct RunAnalysis {
 };
 
 // The run's config.json, parsed; its initial-state file is taken as the folder's initial.h5 (the
-// same state), so a run folder can be analysed after it was moved.
+// same state), and need not exist, so a run folder can be analysed after it was moved.
 Config load_run_config(const std::filesystem::path& run_dir);
 
+// A kept results folder (config.json, summary.json, profiles.h5 and timeseries.csv, no snapshots)
+// is analysed from profiles.h5 and the time series, without the snapshot-only measures (axial
+// solids profile, half height, and the slug fraction of runs whose series lacks its column).
 // Throws std::runtime_error (file and problem named) when the folder cannot be analysed.
 RunAnalysis analyze_run(const std::filesystem::path& run_dir, const std::string& label, const AnalyzeOptions& options);
 

@@ -69,8 +69,13 @@ struct Config {
   nlohmann::json source;  // the config as given, stored in every output file
 };
 
+// Whether particles.initial.file must exist: a run needs it; the analysis of a finished run
+// (possibly moved to another machine, or kept as small results) does not read it.
+enum class InitialFile { must_exist, need_not_exist };
+
 // Parses and validates; throws ConfigError naming the key path on any problem.
-Config parse_config(const nlohmann::json& j, const std::string& default_output_dir = "runs/run");
+Config parse_config(const nlohmann::json& j, const std::string& default_output_dir = "runs/run",
+                    InitialFile initial_file = InitialFile::must_exist);
 Config load_config(const std::filesystem::path& file);
 
 // The sections' parsers (each reads its own object of the config).
