@@ -13,11 +13,14 @@ A profile (10 x cells) "differs" when at least 2 of its known cells differ: with
 at the 2-SE level chance alone gives this about 7 % of the time (1 cell: 37 %).
 
 Usage:
-  /usr/bin/python3 scripts/study/claims.py ANALYSIS_DIR [--windows EARLY_DIR LATE_DIR] [--markdown]
+  /usr/bin/python3 scripts/study/claims.py ANALYSIS_DIR [--windows EARLY_DIR LATE_DIR] [--regime-from DIR] [--markdown]
   /usr/bin/python3 scripts/study/claims.py ANALYSIS_DIR --significance
 
 --windows: two analyses of the same runs over consecutive windows (e.g. `fluidbed analyze ... --from 5
 --to 11.5 --out EARLY` and `--from 11.5 --to 18 --out LATE`) for claim 11 (a steady state after 5 s).
+--regime-from: an analysis of the same runs (same case names) whose cases_regime.csv supplies the
+regime measures ANALYSIS_DIR lacks (e.g. the slug fraction of kept runs whose time series predates
+its column, measured earlier from their snapshots); claim 12 names the folder it took a value from.
 """
 import argparse
 import csv
@@ -52,7 +55,7 @@ def read_csv(path):
 
 
 class Study:
-    def __init__(self, folder):
+    def __init__(self, folder, regime_from=None):
         self.folder = folder
         self.cmp = {}
         for r in read_csv(os.path.join(folder, "comparison.csv")):
@@ -68,6 +71,15 @@ class Study:
         if os.path.exists(path):
             for r in read_csv(path):
                 self.regime[(r["case"], r["quantity"])] = (fnum(r["mean"]), fnum(r["standard_error"]), int(r["runs"]))
+        # Measures this analysis could not make (kept results folders have no snapshots), taken from
+        # another analysis of the same runs; the claims name where each came from.
+        self.regime_source = {k: folder for k in self.regime}
+        if regime_from is not None:
+            for r in read_csv(os.path.join(regime_from, "cases_regime.csv")):
+                key = (r["case"], r["quantity"])
+                if key not in self.regime or not known(self.regime[key][0]):
+                    self.regime[key] = (fnum(r["mean"]), fnum(r["standard_error"]), int(r["runs"]))
+                    self.regime_source[key] = regime_from
         self.cases = sorted({k[0] for k in self.prof}, key=lambda c: ([NO_LIFT] + LIFT_MODELS + [c]).index(c))
 
     def has(self, *cases):
@@ -346,11 +358,18 @@ def claim_12(s):
     for m in [x for x in [NO_LIFT] + LIFT_MODELS if x in s.cases]:
         if (m, "slug_fraction") in s.regime:
             mean, se, runs = s.regime[(m, "slug_fraction")]
-            c.say(f"{m}: slug fraction {mean:.3f} +- {se:.3f} ({runs} runs)")
+            source = s.regime_source[(m, "slug_fraction")]
+            c.say(f"{m}: slug fraction {mean:.3f} +- {se:.3f} ({runs} runs" +
+                  (f", from {source})" if source != s.folder else ")"))
     values = [s.regime[(m, "slug_fraction")] for m in [NO_LIFT] + LIFT_MODELS if (m, "slug_fraction") in s.regime]
     slugging = sum(v[0] > 2.0 * v[1] for v in values)
+    # "No slugging" needs a known value with a known error for every model: an unknown one decides nothing.
+    unknown = [m for m in [NO_LIFT] + LIFT_MODELS if m in s.cases and not (
+        (m, "slug_fraction") in s.regime and known(s.regime[(m, "slug_fraction")][0]) and known(s.regime[(m, "slug_fraction")][1]))]
+    if unknown:
+        c.say("slug fraction unknown: " + ", ".join(unknown))
     all_run = not missing(c, s, [NO_LIFT] + LIFT_MODELS)
-    decide(c, all_run and slugging == 0, slugging > 0)
+    decide(c, all_run and not unknown and slugging == 0, slugging > 0)
     return c
 
 
@@ -376,12 +395,15 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("analysis_dir")
     p.add_argument("--windows", nargs=2, metavar=("EARLY_DIR", "LATE_DIR"))
+    p.add_argument("--regime-from", metavar="DIR",
+                   help="another analysis of the same runs; its cases_regime.csv fills the regime measures "
+                        "ANALYSIS_DIR lacks")
     p.add_argument("--markdown", action="store_true", help="print the table as Markdown")
     p.add_argument("--significance", action="store_true",
                    help="print only the significance table: per quantity, height and model, the x cells that "
                         "differ from no lift (x/W and the sign)")
     a = p.parse_args()
-    s = Study(a.analysis_dir)
+    s = Study(a.analysis_dir, a.regime_from)
     if a.significance:
         print(significance_table(s))
         return

@@ -107,6 +107,18 @@ def main():
         expect(4, "inconclusive", d)
         expect(5, "agree", d)
         expect(12, "agree", d)
+    with tempfile.TemporaryDirectory() as d, tempfile.TemporaryDirectory() as earlier:
+        # A slug fraction this analysis lacks (NaN) is taken from an earlier analysis of the same
+        # runs, and only then: no lift slugs there, so claim 12 flips from inconclusive to disagree.
+        nan = (math.nan, math.nan)
+        write_tables(d, paper_world, dict(no_slugs, **{claims.NO_LIFT: nan}))
+        write_tables(earlier, paper_world, dict(no_slugs, **{claims.NO_LIFT: (0.3, 0.05), claims.HOERNER: (0.3, 0.05)}))
+        expect(12, "inconclusive", d)
+        got = claims.claim_12(claims.Study(d, earlier))
+        if got.verdict != "disagree" or not any(earlier in e for e in got.evidence):
+            failures.append(f"claim 12 with --regime-from: {got.verdict}; evidence: {got.evidence}")
+        if claims.Study(d, earlier).regime[(claims.HOERNER, "slug_fraction")][0] != 0.0:
+            failures.append("--regime-from replaced a value the analysis has")
     for f in failures:
         print("FAIL", f)
     print(f"{'FAILED' if failures else 'passed'}: claims.py verdicts on synthetic tables")
