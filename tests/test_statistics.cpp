@@ -14,6 +14,7 @@
 #include "fluidbed/post/axial_profile.hpp"
 #include "fluidbed/post/bed_diagnostics.hpp"
 #include "fluidbed/post/case_comparison.hpp"
+#include "fluidbed/post/run_analysis.hpp"
 #include "fluidbed/post/statistics.hpp"
 #include "fluidbed/record/bed_metrics.hpp"
 
@@ -144,6 +145,42 @@ TEST(Statistics, ComparisonTableHoldsEveryPairOfCases) {
   EXPECT_EQ(v_z_rows[1].substr(v_z_rows[1].size() - 2), "no");  // 0.1 < 0.28
   EXPECT_EQ(v_z_rows[2].rfind("case2,case1,", 0), 0u) << v_z_rows[2];
   EXPECT_EQ(v_z_rows[2].substr(v_z_rows[2].size() - 3), "yes");  // -0.9
+}
+
+// Runs need not have the same scalar measures (a kept run whose time series predates the slug
+// column has no slug fraction): a case pools each quantity over the runs that have it, and two
+// cases are compared quantity by quantity, by name, never by position in the list.
+TEST(Statistics, CasesPoolAndCompareScalarMeasuresByName) {
+  auto run = [](const std::string& case_name, double slug, double side_wall) {
+    RunAnalysis r;
+    r.label = r.case_name = case_name;
+    r.profiles.layout = ProfileLayout::make(MacGrid(1, 1, 10, Vec3(0.1, 0.1, 1.0)), {0.05}, 0.0, 0.1);
+    r.profiles.v_z_m_s = r.profiles.eps_f = r.profiles.uz2_minus_third = {kNaN};
+    r.bed.slug_fraction = Estimate{slug, std::isfinite(slug) ? 0.01 : kNaN, std::isfinite(slug) ? 6u : 0u};
+    r.bed.side_wall_share = Estimate{side_wall, 0.001, 6};
+    return r;
+  };
+  // The reference's first run lacks the slug fraction; the other case has it in its one run.
+  const std::vector<RunAnalysis> runs = {run("ref", kNaN, 0.010), run("ref", 0.30, 0.012), run("lift", 0.0, 0.050)};
+  const std::vector<CaseAnalysis> cases = pool_cases(runs);
+  ASSERT_EQ(cases.size(), 2u);
+  const CaseEstimate* slug = nullptr;
+  for (const auto& [d, e] : cases[0].diagnostics) {
+    if (d.quantity == "slug_fraction") slug = &e;
+  }
+  ASSERT_NE(slug, nullptr);  // the second run's value is pooled although the first run had none
+  EXPECT_EQ(slug->mean, 0.30);
+  EXPECT_EQ(slug->runs, 1u);
+  EXPECT_TRUE(std::isnan(slug->standard_error));  // one seed of two: the spread, so the error, unknown
+  std::istringstream csv(comparison_csv(cases));
+  std::string line, side_wall_row, slug_row;
+  while (std::getline(csv, line)) {
+    if (line.find(",side_wall_share,") != std::string::npos) side_wall_row = line;
+    if (line.find(",slug_fraction,") != std::string::npos) slug_row = line;
+  }
+  EXPECT_EQ(side_wall_row, "lift,ref,side_wall_share,nan,nan,0.05,0.011,0.039,0.0031622777,yes");
+  EXPECT_EQ(slug_row.rfind("lift,ref,slug_fraction,nan,nan,0,0.3,", 0), 0u) << slug_row;
+  EXPECT_EQ(slug_row.substr(slug_row.size() - 3), ",no");  // the reference's error is unknown
 }
 
 TEST(BedDiagnostics, MomentumBalanceWallSharesAndSlugFractionOfASeriesThatCloses) {

@@ -30,6 +30,21 @@ void put(std::ostream& os, double v) {
   else os << "nan";
 }
 
+const DiagnosticValue* find_diagnostic(const std::vector<DiagnosticValue>& values, const std::string& quantity) {
+  for (const auto& v : values) {
+    if (v.quantity == quantity) return &v;
+  }
+  return nullptr;
+}
+
+// The reference case's estimate of a quantity; unknown when it has none (then nothing differs).
+CaseEstimate reference_estimate(const CaseAnalysis& ref, const std::string& quantity) {
+  for (const auto& [d, e] : ref.diagnostics) {
+    if (d.quantity == quantity) return e;
+  }
+  return CaseEstimate{};
+}
+
 }  // namespace
 
 std::vector<CaseAnalysis> pool_cases(const std::vector<RunAnalysis>& runs) {
@@ -64,15 +79,22 @@ std::vector<CaseAnalysis> pool_cases(const std::vector<RunAnalysis>& runs) {
         pooled[s] = pool_runs(per_run);
       }
     }
-    const auto names = diagnostic_values(c.runs.front()->bed);
-    for (const auto& first : names) {
+    // Every quantity any run of the case has (a kept run without snapshots lacks some), each run
+    // that lacks it counted as unknown, so one seed's value alone gets no error.
+    std::vector<DiagnosticValue> names;
+    for (const RunAnalysis* r : c.runs) {
+      for (const auto& d : diagnostic_values(r->bed)) {
+        if (!find_diagnostic(names, d.quantity)) names.push_back(d);
+      }
+    }
+    for (const auto& name : names) {
       std::vector<Estimate> per_run;
       for (const RunAnalysis* r : c.runs) {
-        for (const auto& d : diagnostic_values(r->bed)) {
-          if (d.quantity == first.quantity) per_run.push_back(d.estimate);
-        }
+        const std::vector<DiagnosticValue> values = diagnostic_values(r->bed);
+        const DiagnosticValue* d = find_diagnostic(values, name.quantity);
+        per_run.push_back(d ? d->estimate : Estimate{});
       }
-      c.diagnostics.emplace_back(first, pool_runs(per_run));
+      c.diagnostics.emplace_back(name, pool_runs(per_run));
     }
     std::vector<Estimate> half;
     for (const RunAnalysis* r : c.runs) half.push_back(r->axial.half_height_m);
@@ -154,9 +176,7 @@ std::string comparison_csv(const std::vector<CaseAnalysis>& cases) {
           }
         }
       }
-      for (std::size_t d = 0; d < c.diagnostics.size() && d < ref.diagnostics.size(); ++d) {
-        row(c, ref, c.diagnostics[d].first.quantity, kNaN, kNaN, c.diagnostics[d].second, ref.diagnostics[d].second);
-      }
+      for (const auto& [d, e] : c.diagnostics) row(c, ref, d.quantity, kNaN, kNaN, e, reference_estimate(ref, d.quantity));
       row(c, ref, "half_solids_height", kNaN, kNaN, c.half_solids_height_m, ref.half_solids_height_m);
     }
   }
@@ -195,9 +215,8 @@ void print_comparison(std::ostream& os, const std::vector<CaseAnalysis>& cases) 
         os << "\n";
       }
     }
-    for (std::size_t d = 0; d < c.diagnostics.size() && d < ref.diagnostics.size(); ++d) {
-      const auto& [name, a] = c.diagnostics[d];
-      const CaseEstimate& b = ref.diagnostics[d].second;
+    for (const auto& [name, a] : c.diagnostics) {
+      const CaseEstimate b = reference_estimate(ref, name.quantity);
       if (!std::isfinite(a.mean) || !std::isfinite(b.mean)) continue;
       const Difference diff = compare_cases(a, b);
       os << "  " << std::left << std::setw(30) << name.quantity << std::right << " " << a.mean << " +- "
