@@ -221,7 +221,7 @@ void print_comparison(std::ostream& os, const std::vector<CaseAnalysis>& cases) 
       const Difference diff = compare_cases(a, b);
       os << "  " << std::left << std::setw(30) << name.quantity << std::right << " " << a.mean << " +- "
          << a.standard_error << " vs " << b.mean << " +- " << b.standard_error << " " << name.unit << ": "
-         << (!std::isfinite(diff.twice_combined_standard_error) ? "error unknown (too few batches)"
+         << (!std::isfinite(diff.twice_combined_standard_error) ? "error unknown (too few batches, or a value from one seed of several)"
              : diff.significant                                 ? "differs"
                                                                 : "no real difference")
          << "\n";
