@@ -19,7 +19,7 @@ Usage:
 --windows: two analyses of the same runs over consecutive windows (e.g. `fluidbed analyze ... --from 5
 --to 11.5 --out EARLY` and `--from 11.5 --to 18 --out LATE`) for claim 11 (a steady state after 5 s).
 --regime-from: an analysis of the same runs (same case names) whose cases_regime.csv supplies the
-regime measures ANALYSIS_DIR lacks (e.g. the slug fraction of kept runs whose time series predates
+regime measures ANALYSIS_DIR lacks or has without an error (e.g. the slug fraction of kept runs whose time series predates
 its column, measured earlier from their snapshots); claim 12 names the folder it took a value from.
 """
 import argparse
@@ -77,7 +77,8 @@ class Study:
         if regime_from is not None:
             for r in read_csv(os.path.join(regime_from, "cases_regime.csv")):
                 key = (r["case"], r["quantity"])
-                if key not in self.regime or not known(self.regime[key][0]):
+                # A value without an error (e.g. from the one run of three that had it) counts as lacking.
+                if key not in self.regime or not known(self.regime[key][0]) or not known(self.regime[key][1]):
                     self.regime[key] = (fnum(r["mean"]), fnum(r["standard_error"]), int(r["runs"]))
                     self.regime_source[key] = regime_from
         self.cases = sorted({k[0] for k in self.prof}, key=lambda c: ([NO_LIFT] + LIFT_MODELS + [c]).index(c))

@@ -108,10 +108,10 @@ def main():
         expect(5, "agree", d)
         expect(12, "agree", d)
     with tempfile.TemporaryDirectory() as d, tempfile.TemporaryDirectory() as earlier:
-        # A slug fraction this analysis lacks (NaN) is taken from an earlier analysis of the same
-        # runs, and only then: no lift slugs there, so claim 12 flips from inconclusive to disagree.
-        nan = (math.nan, math.nan)
-        write_tables(d, paper_world, dict(no_slugs, **{claims.NO_LIFT: nan}))
+        # A slug fraction this analysis has without an error (one run of several had it) is taken
+        # from an earlier analysis of the same runs, and only then: no lift slugs there, so claim 12
+        # flips from inconclusive to disagree.
+        write_tables(d, paper_world, dict(no_slugs, **{claims.NO_LIFT: (0.25, math.nan)}))
         write_tables(earlier, paper_world, dict(no_slugs, **{claims.NO_LIFT: (0.3, 0.05), claims.HOERNER: (0.3, 0.05)}))
         expect(12, "inconclusive", d)
         got = claims.claim_12(claims.Study(d, earlier))
