@@ -353,6 +353,14 @@ TEST_F(ShortCoupledRun, KeptResultsFolderGivesTheSameProfilesAndSeriesMeasures) 
   AnalyzeOptions offline;
   offline.source = ProfileSource::snapshots;
   EXPECT_THROW(analyze_run(kept, "kept", offline), std::runtime_error);
+  AnalyzeOptions other_heights;  // profiles.h5 holds only the accumulated cells, and nothing else can stand in
+  other_heights.heights_m = std::vector<double>{0.025};
+  try {
+    analyze_run(kept, "kept", other_heights);
+    ADD_FAILURE() << "a kept folder analysed at heights its profiles.h5 does not hold";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no snapshots to average instead"), std::string::npos) << e.what();
+  }
   fs::remove(kept / "profiles.h5");
   EXPECT_THROW(analyze_run(kept, "kept", AnalyzeOptions{}), std::runtime_error);
 }

@@ -198,6 +198,7 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
       }
     }
     if (!sums && o.source == ProfileSource::online) throw std::runtime_error("--source online: " + why_not);
+    if (!sums && kept_folder) throw std::runtime_error(run_dir.string() + ": no snapshots to average instead: " + why_not);
     if (!sums) r.notes.push_back(why_not + "; averaging the snapshots instead");
   }
   if (!sums) {
