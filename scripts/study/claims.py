@@ -47,6 +47,11 @@ def known(v):
     return v == v and not math.isinf(v)
 
 
+def known_estimate(e):
+    """A (mean, standard error, ...) tuple with both known."""
+    return e is not None and known(e[0]) and known(e[1])
+
+
 def read_csv(path):
     if not os.path.exists(path):
         sys.exit(f"{path}: not found (run `fluidbed analyze` with the study's runs first)")
@@ -78,7 +83,7 @@ class Study:
             for r in read_csv(os.path.join(regime_from, "cases_regime.csv")):
                 key = (r["case"], r["quantity"])
                 # A value without an error (e.g. from the one run of three that had it) counts as lacking.
-                if key not in self.regime or not known(self.regime[key][0]) or not known(self.regime[key][1]):
+                if not known_estimate(self.regime.get(key)):
                     self.regime[key] = (fnum(r["mean"]), fnum(r["standard_error"]), int(r["runs"]))
                     self.regime_source[key] = regime_from
         self.cases = sorted({k[0] for k in self.prof}, key=lambda c: ([NO_LIFT] + LIFT_MODELS + [c]).index(c))
@@ -365,8 +370,7 @@ def claim_12(s):
     values = [s.regime[(m, "slug_fraction")] for m in [NO_LIFT] + LIFT_MODELS if (m, "slug_fraction") in s.regime]
     slugging = sum(v[0] > 2.0 * v[1] for v in values)
     # "No slugging" needs a known value with a known error for every model: an unknown one decides nothing.
-    unknown = [m for m in [NO_LIFT] + LIFT_MODELS if m in s.cases and not (
-        (m, "slug_fraction") in s.regime and known(s.regime[(m, "slug_fraction")][0]) and known(s.regime[(m, "slug_fraction")][1]))]
+    unknown = [m for m in [NO_LIFT] + LIFT_MODELS if m in s.cases and not known_estimate(s.regime.get((m, "slug_fraction")))]
     if unknown:
         c.say("slug fraction unknown: " + ", ".join(unknown))
     all_run = not missing(c, s, [NO_LIFT] + LIFT_MODELS)

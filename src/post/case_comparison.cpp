@@ -81,16 +81,17 @@ std::vector<CaseAnalysis> pool_cases(const std::vector<RunAnalysis>& runs) {
     }
     // Every quantity any run of the case has (a kept run without snapshots lacks some), each run
     // that lacks it counted as unknown, so one seed's value alone gets no error.
+    std::vector<std::vector<DiagnosticValue>> values_of_run;
     std::vector<DiagnosticValue> names;
     for (const RunAnalysis* r : c.runs) {
-      for (const auto& d : diagnostic_values(r->bed)) {
+      values_of_run.push_back(diagnostic_values(r->bed));
+      for (const auto& d : values_of_run.back()) {
         if (!find_diagnostic(names, d.quantity)) names.push_back(d);
       }
     }
     for (const auto& name : names) {
       std::vector<Estimate> per_run;
-      for (const RunAnalysis* r : c.runs) {
-        const std::vector<DiagnosticValue> values = diagnostic_values(r->bed);
+      for (const auto& values : values_of_run) {
         const DiagnosticValue* d = find_diagnostic(values, name.quantity);
         per_run.push_back(d ? d->estimate : Estimate{});
       }

@@ -138,7 +138,10 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
   if (kept_folder && o.source == ProfileSource::snapshots) {
     throw std::runtime_error("--source snapshots: " + run_dir.string() + " has no snapshots (only " + kProfilesFileName + ")");
   }
-  const double end = kept_folder ? last_profile_time_s(ProfileAccumulator::read(online_file)) : snapshot_time(series.back());
+  // Read once: a kept folder needs it for its end time, the online source for its sums.
+  std::optional<ProfileAccumulator> online;
+  if (o.source != ProfileSource::snapshots && fs::exists(online_file)) online = ProfileAccumulator::read(online_file);
+  const double end = kept_folder ? last_profile_time_s(*online) : snapshot_time(series.back());
   if (kept_folder) {
     r.notes.push_back("no snapshots (a kept results folder): profiles from " + std::string(kProfilesFileName) +
                       ", no axial solids profile or half height");
@@ -169,10 +172,10 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
   double block_s = config.analysis.block_s;
   if (o.source != ProfileSource::snapshots) {
     std::string why_not;
-    if (!fs::exists(online_file)) {
+    if (!online) {
       why_not = "no " + online_file.string();
     } else {
-      const ProfileAccumulator acc = ProfileAccumulator::read(online_file);
+      const ProfileAccumulator& acc = *online;
       const double last = last_profile_time_s(acc);
       if (!acc.layout().same_cells(layout)) {
         why_not = online_file.string() + " was accumulated for other heights or another row";
