@@ -6,11 +6,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "fluidbed/run/config.hpp"
 #include "fluidbed/record/run_recorder.hpp"
 #include "fluidbed/io/checkpoint.hpp"
 #include "fluidbed/io/hdf5_util.hpp"
+#include "fluidbed/io/snapshot.hpp"
 #include "fluidbed/run/simulation.hpp"
 #include "scratch_dir.hpp"
 
@@ -171,6 +173,36 @@ TEST(Checkpoint, ResumedCoupledRunIsBitExact) {
 }
 
 TEST(Checkpoint, ResumedDemRunIsBitExact) { expect_resume_is_bit_exact(dem_case(), 0.0251, 0.06, "dem", 0); }
+
+// `--restart CHECKPOINT --output NEW`: the new folder has none of the earlier part's files, and the
+// run must neither need them nor differ from the uninterrupted one.
+TEST(Checkpoint, RestartIntoANewFolderContinuesBitExactWithARecordOfItsOwn) {
+  const fs::path straight = scratch("restart_straight"), first = scratch("restart_first"),
+                 second = scratch("restart_second");
+  run(coupled_case(), 0.04, straight, false);
+  run(coupled_case(), 0.0173, first, false);
+  nlohmann::json j = coupled_case();
+  j["time"]["end"] = 0.04;
+  RunOptions options;
+  options.output_dir = second;
+  options.resume_from = first / kCheckpointFileName;
+  std::ostringstream log;
+  options.log = &log;
+  const RunSummary s = run_simulation(parse_config(j), options);
+  EXPECT_EQ(s.resumed_from_step, 173);
+  expect_identical(read_checkpoint(straight / kCheckpointFileName), read_checkpoint(second / kCheckpointFileName));
+  EXPECT_EQ(file_text(straight / "timeseries.csv"), file_text(second / "timeseries.csv"));
+  // The new folder's record starts at the restored state; its profiles start there too, and say so.
+  EXPECT_EQ(read_snapshot(second / "initial.h5").metadata.step, 173);
+  EXPECT_TRUE(fs::exists(second / "run.xdmf"));
+  EXPECT_NE(log.str().find("the profiles start at the restart"), std::string::npos) << log.str();
+  const ProfileAccumulator whole = ProfileAccumulator::read(straight / kProfilesFileName);
+  const ProfileAccumulator continued = ProfileAccumulator::read(second / kProfilesFileName);
+  ASSERT_FALSE(continued.blocks().empty());
+  EXPECT_LT(continued.blocks().size(), whole.blocks().size());
+  EXPECT_GE(continued.blocks().front().sums.time_first_s, 0.0173 - 1e-12);
+  for (const fs::path& d : {straight, first, second}) fs::remove_all(d);
+}
 
 TEST(Checkpoint, FileRoundTripIsExact) {
   const fs::path dir = scratch("roundtrip");

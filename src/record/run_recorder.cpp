@@ -45,7 +45,9 @@ std::string RunRecorder::resume_from(std::int64_t step, double time_s) {
   if (!frames.empty()) frames_ = std::move(frames);
   std::string note;
   const auto file = dir_ / kProfilesFileName;
-  if (profiles_ && std::filesystem::exists(file)) {
+  if (profiles_ && !std::filesystem::exists(file)) {
+    note = "no " + file.string() + " of the earlier part: the profiles start at the restart";
+  } else if (profiles_) {
     ProfileAccumulator old = ProfileAccumulator::read(file);
     if (!old.layout().same_cells(profiles_->layout()) || old.block_s() != profiles_->block_s()) {
       note = file.string() + " was accumulated with other analysis settings: the profiles start again at the restart";

@@ -24,8 +24,11 @@ RunOutput::RunOutput(const Config& config, std::filesystem::path dir, RunState& 
   if (resumed) {
     snapshot_index_ = resumed->snapshot_index;
     series_.restore(resumed->timeseries_rows);
-  } else {
-    write_snapshot(dir_ / "initial.h5", state_.snapshot_content(), metadata(0));
+  }
+  // A restart into a folder of its own (`--restart CHECKPOINT --output NEW`) has no record of the
+  // earlier part: the folder's record starts at the restored state.
+  if (!resumed || !std::filesystem::exists(dir_ / "initial.h5")) {
+    write_snapshot(dir_ / "initial.h5", state_.snapshot_content(), metadata(resumed ? resumed->step : 0));
   }
   std::optional<MacGrid> profile_grid;
   if (config.analysis.enabled && state_.kind == RunKind::Coupled) profile_grid = state_.gas->grid();
