@@ -18,6 +18,9 @@ Usage:
 
 --windows: two analyses of the same runs over consecutive windows (e.g. `fluidbed analyze ... --from 5
 --to 11.5 --out EARLY` and `--from 11.5 --to 18 --out LATE`) for claim 11 (a steady state after 5 s).
+An analysis of one run (`fluidbed analyze RUN --case NAME`, which writes no case tables) stands for
+its case with its own profiles.csv and regime.csv and their within-run errors: e.g. the two windows
+of one 18 s run for claim 11.
 --regime-from: an analysis of the same runs (same case names) whose cases_regime.csv supplies the
 regime measures ANALYSIS_DIR lacks or has without an error (e.g. the slug fraction of kept runs whose time series predates
 its column, measured earlier from their snapshots); claim 12 names the folder it took a value from.
@@ -63,19 +66,33 @@ class Study:
     def __init__(self, folder, regime_from=None):
         self.folder = folder
         self.cmp = {}
-        for r in read_csv(os.path.join(folder, "comparison.csv")):
-            key = (r["case"], r["reference"], r["quantity"], round(fnum(r["height_m"]), 4) if known(fnum(r["height_m"])) else None)
-            self.cmp.setdefault(key, []).append(
-                dict(x=fnum(r["x_over_width"]), diff=fnum(r["difference"]), two_se=fnum(r["twice_combined_se"]),
-                     sig=r["significant"] == "yes", case=fnum(r["case_mean"]), ref=fnum(r["reference_mean"])))
         self.prof = {}
-        for r in read_csv(os.path.join(folder, "cases_profiles.csv")):
-            self.prof.setdefault((r["run"], round(fnum(r["height_m"]), 4)), []).append(r)
         self.regime = {}
-        path = os.path.join(folder, "cases_regime.csv")
-        if os.path.exists(path):
-            for r in read_csv(path):
-                self.regime[(r["case"], r["quantity"])] = (fnum(r["mean"]), fnum(r["standard_error"]), int(r["runs"]))
+        if os.path.exists(os.path.join(folder, "cases_profiles.csv")) or not os.path.exists(os.path.join(folder, "profiles.csv")):
+            for r in read_csv(os.path.join(folder, "comparison.csv")):
+                key = (r["case"], r["reference"], r["quantity"], round(fnum(r["height_m"]), 4) if known(fnum(r["height_m"])) else None)
+                self.cmp.setdefault(key, []).append(
+                    dict(x=fnum(r["x_over_width"]), diff=fnum(r["difference"]), two_se=fnum(r["twice_combined_se"]),
+                         sig=r["significant"] == "yes", case=fnum(r["case_mean"]), ref=fnum(r["reference_mean"])))
+            for r in read_csv(os.path.join(folder, "cases_profiles.csv")):
+                self.prof.setdefault((r["run"], round(fnum(r["height_m"]), 4)), []).append(r)
+            path = os.path.join(folder, "cases_regime.csv")
+            if os.path.exists(path):
+                for r in read_csv(path):
+                    self.regime[(r["case"], r["quantity"])] = (fnum(r["mean"]), fnum(r["standard_error"]), int(r["runs"]))
+        else:
+            # An analysis of one run (`fluidbed analyze RUN --case NAME`) writes no case tables: the run's
+            # own profiles and measures, with their within-run errors, are its case's (e.g. the two
+            # windows of one 18 s run for claim 11).
+            regime_rows = read_csv(os.path.join(folder, "regime.csv"))
+            case_of = {r["run"]: r["case"] for r in regime_rows}
+            if len(case_of) != 1:
+                sys.exit(f"{folder}: no cases_profiles.csv, and {len(case_of)} runs in regime.csv: "
+                         "only a one-run analysis can stand for its case")
+            for r in read_csv(os.path.join(folder, "profiles.csv")):
+                self.prof.setdefault((case_of[r["run"]], round(fnum(r["height_m"]), 4)), []).append(r)
+            for r in regime_rows:
+                self.regime[(r["case"], r["quantity"])] = (fnum(r["value"]), fnum(r["standard_error"]), 1)
         # Measures this analysis could not make (kept results folders have no snapshots), taken from
         # another analysis of the same runs; the claims name where each came from.
         self.regime_source = {k: folder for k in self.regime}

@@ -119,6 +119,32 @@ def main():
             failures.append(f"claim 12 with --regime-from: {got.verdict}; evidence: {got.evidence}")
         if claims.Study(d, earlier).regime[(claims.HOERNER, "slug_fraction")][0] != 0.0:
             failures.append("--regime-from replaced a value the analysis has")
+    with tempfile.TemporaryDirectory() as early, tempfile.TemporaryDirectory() as late:
+        # Claim 11 on the two windows of one run (no case tables, the run's own profiles.csv and
+        # regime.csv): the same profiles agree; v_z at 0.075 m moved by 5 SE in three cells disagrees.
+        def write_run(folder, shift):
+            with open(os.path.join(folder, "profiles.csv"), "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(["run", "height_m", "x_over_width", "v_z_m_s", "eps_f", "uz2_minus_third",
+                            "v_z_se_m_s", "eps_f_se", "uz2_se"])
+                for z in claims.HEIGHTS:
+                    for x in XS:
+                        vz = 0.1 + (shift if z == 0.075 and x < 0.3 else 0.0)
+                        w.writerow(["zdf_s2017", z, x, vz, 0.5, 0.0, SE, SE, SE])
+            with open(os.path.join(folder, "regime.csv"), "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(["run", "case", "quantity", "unit", "value", "standard_error", "batches"])
+                w.writerow(["zdf_s2017", claims.ZDF, "slug_fraction", "1", 0, 0, 13])
+        write_run(early, 0.0)
+        write_run(late, 0.0)
+        if claims.claim_11(claims.Study(early), (early, late)).verdict != "agree":
+            failures.append("claim 11, one run, equal windows: not agree")
+        write_run(late, 5 * SE)
+        got = claims.claim_11(claims.Study(early), (early, late))
+        if got.verdict != "disagree" or not any("1 of 9 profiles" in e for e in got.evidence):
+            failures.append(f"claim 11, one run, v_z moved: {got.verdict}; evidence: {got.evidence}")
+        if claims.Study(late).regime[(claims.ZDF, "slug_fraction")] != (0.0, 0.0, 1):
+            failures.append("one-run analysis: the slug fraction was not read from regime.csv")
     for f in failures:
         print("FAIL", f)
     print(f"{'FAILED' if failures else 'passed'}: claims.py verdicts on synthetic tables")
