@@ -3,15 +3,14 @@
 # timeseries_every_10th_row.csv) together, pooled per lift model, without rerunning:
 #   bash scripts/study/analyze_kept_runs.sh OUT_DIR RESULTS_DIR [FROM_S] [SWEEP_FILE]
 # Each run folder of RESULTS_DIR named in SWEEP_FILE (default: the sweep of configs/ whose
-# output_dir is runs/<name of RESULTS_DIR>, the one that made them) becomes a seed of that run's "case"; cases come in the order the sweep
-# lists them in (the first is the reference of the comparisons), runs in sweep order within a case.
-# The folders are staged in a scratch copy with the series named timeseries.csv, as `fluidbed
-# analyze` reads it (docs/analysis.md, "Kept results folders").
+# output_dir is runs/<name of RESULTS_DIR>, the one that made them) becomes a seed of that run's
+# "case"; cases come in the order the sweep lists them in (the first is the reference of the
+# comparisons), runs in sweep order within a case.
+# Staged and analysed by scripts/study/analyze_kept_folders.sh.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 if [ $# -lt 2 ]; then echo "usage: $0 OUT_DIR RESULTS_DIR [FROM_S] [SWEEP_FILE]" >&2; exit 2; fi
 out=$1; results=$2; from=${3:-1}; sweep=${4:-}
-stage=$(mktemp -d); trap 'rm -rf "$stage"' EXIT
 
 # "name<TAB>case" per run, grouped by case. The sweep files carry whole-line // comments, which
 # Python's json does not accept.
@@ -36,14 +35,9 @@ for c in cases:
 EOF
 )
 
-dirs=(); cases=()
+pairs=()
 while IFS=$'\t' read -r name case_name; do
-  run=$results/$name
-  [ -f "$run/profiles.h5" ] || continue
-  r=$stage/$name; mkdir -p "$r"
-  cp "$run/config.json" "$run/summary.json" "$run/profiles.h5" "$r/"
-  cp "$run/timeseries_every_10th_row.csv" "$r/timeseries.csv"
-  dirs+=("$r"); cases+=("$case_name")
+  if [ -f "$results/$name/profiles.h5" ]; then pairs+=("$case_name=$results/$name"); fi
 done <<< "$runs_by_case"
-if [ ${#dirs[@]} -eq 0 ]; then echo "$0: no run folder of $sweep with profiles.h5 in $results" >&2; exit 1; fi
-build/fluidbed analyze "${dirs[@]}" --case "${cases[@]}" --from "$from" --out "$out"
+if [ ${#pairs[@]} -eq 0 ]; then echo "$0: no run folder of the sweep with profiles.h5 in $results" >&2; exit 1; fi
+bash scripts/study/analyze_kept_folders.sh "$out" "$from" "${pairs[@]}"
