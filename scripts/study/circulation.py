@@ -59,6 +59,8 @@ def measure(run_dir, window_s, height_m, fluidbed):
                     rows.append(dict(window_from_s=t, window_to_s=t + window_s, height_m=p["height_m"],
                                      x_over_width=p["x_over_width"], v_z_m_s=p["v_z_m_s"], v_z_se_m_s=p["v_z_se_m_s"]))
             t += window_s
+    if t == 0.0:
+        sys.exit(f"{run_dir}: the run ({end_s:g} s) is shorter than one window of {window_s:g} s")
     if not rows:
         sys.exit(f"{run_dir}: no profile at z = {height_m:g} m (the run's analysis.heights)")
     return rows
@@ -127,8 +129,6 @@ def main():
         if a.window <= 0:
             p.error(f"--window {a.window}: expected a length > 0 s")
         rows = measure(a.run_dir, a.window, a.height, a.fluidbed)
-        if not rows:
-            sys.exit(f"{a.run_dir}: the run is shorter than two windows of {a.window} s")
         tmp = a.csv + ".tmp"
         with open(tmp, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))

@@ -50,6 +50,11 @@ def known(v):
     return v == v and not math.isinf(v)
 
 
+def twice_combined_se(se_a, se_b):
+    """The project's threshold for a real difference between two estimates (docs/analysis.md)."""
+    return 2.0 * math.hypot(se_a, se_b)
+
+
 def known_estimate(e):
     """A (mean, standard error, ...) tuple with both known."""
     return e is not None and known(e[0]) and known(e[1])
@@ -68,7 +73,9 @@ class Study:
         self.cmp = {}
         self.prof = {}
         self.regime = {}
-        if os.path.exists(os.path.join(folder, "cases_profiles.csv")) or not os.path.exists(os.path.join(folder, "profiles.csv")):
+        one_run = not os.path.exists(os.path.join(folder, "cases_profiles.csv")) and \
+            os.path.exists(os.path.join(folder, "profiles.csv"))
+        if not one_run:
             for r in read_csv(os.path.join(folder, "comparison.csv")):
                 key = (r["case"], r["reference"], r["quantity"], round(fnum(r["height_m"]), 4) if known(fnum(r["height_m"])) else None)
                 self.cmp.setdefault(key, []).append(
@@ -364,7 +371,7 @@ def claim_11(s, windows):
         for q in ["v_z_m_s", "eps_f", "uz2_minus_third"]:
             for z in HEIGHTS:
                 a, b = early.profile(m, q, z), late.profile(m, q, z)
-                rows = [dict(x=xa, diff=vb - va, two_se=2.0 * math.hypot(sa, sb), sig=abs(vb - va) > 2.0 * math.hypot(sa, sb))
+                rows = [dict(x=xa, diff=vb - va, two_se=twice_combined_se(sa, sb), sig=abs(vb - va) > twice_combined_se(sa, sb))
                         for (xa, va, sa), (_, vb, sb) in zip(a, b)]
                 t = tally(rows)
                 compared += 1

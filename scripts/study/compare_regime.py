@@ -7,7 +7,11 @@ compare in one call, e.g. runs on different grids (their profile cells differ).
 """
 import csv
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from claims import twice_combined_se  # noqa: E402
 
 
 def case_measures(path, case):
@@ -28,7 +32,7 @@ def main():
         if q not in b:
             continue
         ma, sa, mb, sb = (float(x) for x in (ra["mean"], ra["standard_error"], b[q]["mean"], b[q]["standard_error"]))
-        two_se = 2.0 * math.hypot(sa, sb)
+        two_se = twice_combined_se(sa, sb)
         verdict = "error unknown" if math.isnan(two_se) or math.isnan(ma - mb) else \
             ("differs" if abs(ma - mb) > two_se else "no real difference")
         print(f"  {q:32s} {ma:.4g} ± {sa:.2g} ({ra['runs']} runs) vs {mb:.4g} ± {sb:.2g} ({b[q]['runs']} runs): "
