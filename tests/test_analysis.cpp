@@ -361,6 +361,14 @@ TEST_F(ShortCoupledRun, KeptResultsFolderGivesTheSameProfilesAndSeriesMeasures) 
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no snapshots to average instead"), std::string::npos) << e.what();
   }
+
+  // As a study commits it: the series under its kept name; read as timeseries.csv is.
+  fs::rename(kept / "timeseries.csv", kept / kKeptTimeseriesName);
+  const RunAnalysis renamed = analyze_run(kept, "kept", AnalyzeOptions{});
+  ASSERT_TRUE(renamed.has_timeseries);
+  EXPECT_EQ(renamed.bed.pressure_drop_pa.mean, whole.bed.pressure_drop_pa.mean);
+  EXPECT_EQ(renamed.bed.pressure_drop_pa.std_dev, whole.bed.pressure_drop_pa.std_dev);
+
   fs::remove(kept / "profiles.h5");
   EXPECT_THROW(analyze_run(kept, "kept", AnalyzeOptions{}), std::runtime_error);
 }

@@ -18,9 +18,4 @@ if [ ${#runs[@]} -eq 0 ]; then
   done
   awk -F, 'NR == 1 || (NR % 10) == 2' $src/analysis/bed_series.csv > $dst/analysis/bed_series.csv
 fi
-for r in "${runs[@]}"; do
-  mkdir -p $dst/$r
-  cp $src/$r/profiles.h5 $src/$r/summary.json $src/$r/config.json $dst/$r/
-  awk 'NR == 1 || (NR % 10) == 1' $src/$r/timeseries.csv > $dst/$r/timeseries_every_10th_row.csv
-done
-du -sh $dst
+bash scripts/study/keep_runs.sh $src $dst "${runs[@]}"

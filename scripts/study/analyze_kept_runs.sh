@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Analyses kept results folders (results/<study>/<run>/: config.json, summary.json, profiles.h5,
 # timeseries_every_10th_row.csv) together, pooled per lift model, without rerunning:
-#   bash scripts/study/analyze_kept_runs.sh OUT_DIR RESULTS_DIR [FROM_S] [SWEEP_FILE]
+#   bash scripts/study/analyze_kept_runs.sh OUT_DIR RESULTS_DIR [FROM_S[-TO_S]] [SWEEP_FILE]
 # Each run folder of RESULTS_DIR named in SWEEP_FILE (default: the sweep of configs/ whose
 # output_dir is runs/<name of RESULTS_DIR>, the one that made them) becomes a seed of that run's
 # "case"; cases come in the order the sweep lists them in (the first is the reference of the
 # comparisons), runs in sweep order within a case.
-# Staged and analysed by scripts/study/analyze_kept_folders.sh.
+# Analysed by scripts/study/analyze_kept_folders.sh (the window: to the end of the runs without TO_S).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-if [ $# -lt 2 ]; then echo "usage: $0 OUT_DIR RESULTS_DIR [FROM_S] [SWEEP_FILE]" >&2; exit 2; fi
+if [ $# -lt 2 ]; then echo "usage: $0 OUT_DIR RESULTS_DIR [FROM_S[-TO_S]] [SWEEP_FILE]" >&2; exit 2; fi
 out=$1; results=$2; from=${3:-1}; sweep=${4:-}
 
 # "name<TAB>case" per run, grouped by case. The sweep files carry whole-line // comments, which

@@ -16,7 +16,6 @@ import argparse
 import csv
 import json
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -24,31 +23,15 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
-def staged(run_dir, into):
-    """A folder `fluidbed analyze` reads: a kept folder's decimated series renamed timeseries.csv."""
-    if os.path.exists(os.path.join(run_dir, "timeseries.csv")):
-        return run_dir
-    kept = os.path.join(run_dir, "timeseries_every_10th_row.csv")
-    if not os.path.exists(kept):
-        sys.exit(f"{run_dir}: neither timeseries.csv nor timeseries_every_10th_row.csv")
-    for name in ["config.json", "summary.json", "profiles.h5"]:
-        shutil.copy(os.path.join(run_dir, name), into)
-    shutil.copy(kept, os.path.join(into, "timeseries.csv"))
-    return into
-
-
 def measure(run_dir, window_s, height_m, fluidbed):
     with open(os.path.join(run_dir, "summary.json")) as f:
         end_s = json.load(f)["simulated_time_s"]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        stage = os.path.join(tmp, "run")
-        os.makedirs(stage)
-        src = staged(run_dir, stage)
         t = 0.0
         while t + window_s <= end_s + 1e-9:
             out = os.path.join(tmp, f"w{t:g}")
-            cmd = [fluidbed, "analyze", src, "--from", f"{t:g}", "--to", f"{t + window_s:g}", "--no-plots", "--out", out]
+            cmd = [fluidbed, "analyze", run_dir, "--from", f"{t:g}", "--to", f"{t + window_s:g}", "--no-plots", "--out", out]
             r = subprocess.run(cmd, capture_output=True, text=True)
             if r.returncode != 0:
                 sys.exit(f"{' '.join(cmd)}: {r.stderr.strip()}")

@@ -217,7 +217,9 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
   }
   r.profiles = average_profiles(layout, *sums);
 
-  const fs::path ts = run_dir / "timeseries.csv";
+  const fs::path ts = !fs::exists(run_dir / "timeseries.csv") && kept_folder && fs::exists(run_dir / kKeptTimeseriesName)
+                          ? run_dir / kKeptTimeseriesName
+                          : run_dir / "timeseries.csv";
   if (fs::exists(ts)) {
     r.timeseries = read_csv_table(ts);
     r.has_timeseries = r.timeseries.has("time_s");
@@ -237,7 +239,8 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
       }
     }
   } else {
-    r.notes.push_back("no timeseries.csv: no bed diagnostics");
+    r.notes.push_back(kept_folder ? std::string("no timeseries.csv or ") + kKeptTimeseriesName + ": no bed diagnostics"
+                                  : std::string("no timeseries.csv: no bed diagnostics"));
   }
   if (!(r.bed.batches.batches > 0)) {
     // No time series to take the autocorrelation time from: batches of one block each.
@@ -251,7 +254,7 @@ RunAnalysis analyze_run(const fs::path& run_dir, const std::string& label, const
   }
   r.axial = axial_solids_profile(series, grid, r.from_s, r.to_s, r.bed.batches);
   if (r.has_timeseries && !r.timeseries.has(kSlugIndicatorColumn) && kept_folder) {
-    r.notes.push_back(std::string("timeseries.csv has no ") + kSlugIndicatorColumn +
+    r.notes.push_back(ts.filename().string() + " has no " + kSlugIndicatorColumn +
                       " column and there are no snapshots: no slug fraction");
   } else if (r.has_timeseries && !r.timeseries.has(kSlugIndicatorColumn)) {
     // Runs from before the time series had the indicator: the same indicator on the snapshots.
