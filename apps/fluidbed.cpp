@@ -709,6 +709,15 @@ int main(int argc, char** argv) {
                     "The fluidbed binary the tasks run, as the cluster's nodes see it (with --slurm; default: this one, "
                     "by its absolute path)")
       ->check(kNonEmptyPath)->needs(slurm);
+  bool sweep_list = false;
+  CLI::Option* list = sweep->add_flag(
+      "--list", sweep_list,
+      "Run nothing; print the runs as CSV (run,case,state,folder; state: finished, unfinished, not started, "
+      "config changed)");
+  for (CLI::Option* o : {sweep_jobs, sweep_threads, sweep_run, slurm, sweep_from_option, sweep_to_option, sweep_plots,
+                         sweep_analysis}) {
+    list->excludes(o);
+  }
   // Each array task is one run with its own cores, and the analysis comes after them all.
   for (CLI::Option* o : {sweep_jobs, sweep_threads, sweep_run, sweep_analysis}) slurm->excludes(o);
   for (CLI::Option* o : {sweep_jobs, sweep_from_option, sweep_to_option, sweep_plots, sweep_analysis}) sweep_run->excludes(o);
@@ -781,6 +790,10 @@ int main(int argc, char** argv) {
       sweep_options.plots = !sweep_no_plots;
       sweep_options.analyze = !sweep_no_analysis;
       sweep_options.log = &std::cout;
+      if (sweep_list) {
+        fluidbed::list_sweep(fluidbed::with_options(fluidbed::load_sweep(sweep_file), sweep_options), std::cout);
+        return 0;
+      }
       if (sweep_slurm) {
         slurm_options.fluidbed = slurm_binary;
         const fluidbed::ClusterSweep job = fluidbed::write_cluster_sweep(fluidbed::load_sweep(sweep_file), sweep_options, slurm_options);

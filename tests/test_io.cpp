@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <thread>
 
 #include "dem_test_support.hpp"
 #include "fluidbed/dem/insertion.hpp"
 #include "fluidbed/io/particle_csv.hpp"
+#include "fluidbed/io/progress.hpp"
 #include "fluidbed/io/snapshot.hpp"
 #include "scratch_dir.hpp"
 
@@ -29,6 +33,28 @@ ParticleState some_particles(const Spherocylinder& shape) {
     p.force[i] = Vec3(rng.normal(), rng.normal(), rng.normal());
   }
   return p;
+}
+
+// A run resumed at 9 s of 18 s that has done 0.5 s of its own in a wall time w has 8.5 s to go:
+// its ETA is 17 w, not the (18 - 9.5) / 9.5 w = 0.9 w that counting the checkpoint's 9 s as its
+// own work would give. w is at least the 0.2 s slept, so the ETA is at least 3.4 s; the wrong
+// formula would reach the 3 s asserted only if this test stalled for 3.3 s.
+TEST(Progress, EtaOfAResumedRunCountsOnlyItsOwnSimulatedTime) {
+  std::ostringstream out;
+  ProgressReporter progress(out, "run", 18.0, 0.0, false);
+  const double dt_s = 1e-4;
+  std::int64_t step = 90000;
+  while (!progress.due(static_cast<double>(step) * dt_s, step)) ++step;  // the first call marks the start
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  step += 5000;
+  while (!progress.due(static_cast<double>(step) * dt_s, step)) ++step;
+  progress.show(static_cast<double>(step) * dt_s, step, "");
+  const std::string line = out.str();
+  const auto at = line.find("ETA ");
+  ASSERT_NE(at, std::string::npos) << line;
+  const std::string eta = line.substr(at + 4, line.find(',', at) - at - 4);
+  const bool a_minute_or_more = eta.find('m') != std::string::npos;  // "1m05s", "1h02m"
+  EXPECT_TRUE(a_minute_or_more || std::stod(eta) >= 3.0) << line;
 }
 
 TEST(Snapshot, RoundTripIsExact) {

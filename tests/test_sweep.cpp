@@ -145,6 +145,25 @@ TEST_F(SweepTest, RunsEachInItsFolderAndResumes) {
   EXPECT_NE(output.find("a: its config changed since it ran, run again"), std::string::npos) << output;
 }
 
+// --list says, per run, what a sweep would do with it, runs nothing and writes nothing.
+TEST_F(SweepTest, ListGivesEachRunItsCaseAndState) {
+  dem_base();
+  const fs::path file = write("s.json", sweep_text());
+  const std::string a_folder = (dir_ / "out" / "a").string(), b_folder = (dir_ / "out" / "b").string();
+  std::string output;
+  ASSERT_EQ(sweep(file, "--list", &output), 0) << output;
+  EXPECT_EQ(output, "run,case,state,folder\na,a,not started," + a_folder + "\nb,seed two,not started," + b_folder + "\n");
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  ASSERT_EQ(sweep(file, "--no-analysis", &output), 0) << output;
+  fs::remove(dir_ / "out/b/final.h5");
+  ASSERT_EQ(sweep(file, "--list", &output), 0) << output;
+  EXPECT_EQ(output, "run,case,state,folder\na,a,finished," + a_folder + "\nb,seed two,unfinished," + b_folder + "\n");
+  ASSERT_EQ(sweep(file, "--list --end 0.001", &output), 0) << output;  // another end time: other configs
+  EXPECT_NE(output.find("a,a,config changed,"), std::string::npos) << output;
+  EXPECT_EQ(sweep(file, "--list --jobs 2", &output), 2) << output;
+  EXPECT_NE(output.find("--jobs excludes --list"), std::string::npos) << output;
+}
+
 TEST_F(SweepTest, InterruptedSweepStopsAndLeavesTheRunUnfinished) {
   dem_base(30.0);  // the runs would take minutes
   const fs::path file = write("s.json", sweep_text());

@@ -367,7 +367,10 @@ def claim_11(s, windows):
         return c
     early, late = Study(windows[0]), Study(windows[1])
     drifted = compared = 0
+    per_case = []
     for m in [x for x in early.cases if x in late.cases]:
+        case_drifted = drifted
+        case_compared = compared
         for q in ["v_z_m_s", "eps_f", "uz2_minus_third"]:
             for z in HEIGHTS:
                 a, b = early.profile(m, q, z), late.profile(m, q, z)
@@ -378,7 +381,8 @@ def claim_11(s, windows):
                 if t["up"] + t["down"] >= MIN_CELLS:
                     drifted += 1
                     c.say(f"{m}, {q} at {z} m: late - early: {describe(t)}")
-    c.say(f"{drifted} of {compared} profiles differ between the windows")
+        per_case.append(f"{m} {drifted - case_drifted} of {compared - case_compared}")
+    c.say(f"{drifted} of {compared} profiles differ between the windows ({', '.join(per_case)})")
     decide(c, compared > 0 and drifted <= 0.1 * compared, drifted > 0.1 * compared)
     return c
 

@@ -26,8 +26,11 @@ std::string ProgressReporter::format_duration(double seconds) {
   return os.str();
 }
 
-bool ProgressReporter::due(std::int64_t step) {
-  if (first_step_ < 0) first_step_ = step;
+bool ProgressReporter::due(double time_s, std::int64_t step) {
+  if (first_step_ < 0) {
+    first_step_ = step;
+    first_time_s_ = time_s;
+  }
   if (++calls_ % 16 != 0) return false;
   const auto now = std::chrono::steady_clock::now();
   if (std::chrono::duration<double>(now - last_print_).count() < interval_s_) return false;
@@ -36,7 +39,10 @@ bool ProgressReporter::due(std::int64_t step) {
 }
 
 void ProgressReporter::finish(double time_s, std::int64_t step, const std::string& extra) {
-  if (first_step_ < 0) first_step_ = step;
+  if (first_step_ < 0) {
+    first_step_ = step;
+    first_time_s_ = time_s;
+  }
   print(time_s, step, extra, true);
 }
 
@@ -48,7 +54,8 @@ void ProgressReporter::print(double time_s, std::int64_t step, const std::string
   if (end_time_s_ > 0) {
     const double fraction = std::min(1.0, time_s / end_time_s_);
     os << " (" << std::setprecision(1) << 100.0 * fraction << " %)";
-    if (!final_line && fraction > 0) os << ", ETA " << format_duration(wall * (1.0 - fraction) / fraction);
+    const double done_s = time_s - first_time_s_;
+    if (!final_line && done_s > 0) os << ", ETA " << format_duration(wall * (end_time_s_ - time_s) / done_s);
   }
   os << ", " << std::setprecision(0) << rate << " steps/s, wall " << format_duration(wall);
   if (!extra.empty()) os << ", " << extra;

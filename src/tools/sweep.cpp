@@ -145,6 +145,20 @@ SweepRunState sweep_run_state(const fs::path& folder, const nlohmann::json& merg
   return fs::exists(folder / "final.h5") ? SweepRunState::finished : SweepRunState::unfinished;
 }
 
+void list_sweep(const SweepSpec& spec, std::ostream& out) {
+  out << "run,case,state,folder\n";
+  for (const SweepRun& run : spec.runs) {
+    const char* state = "";
+    switch (sweep_run_state(run_folder(spec, run), merged_run_config(spec, run))) {
+      case SweepRunState::finished: state = "finished"; break;
+      case SweepRunState::unfinished: state = "unfinished"; break;
+      case SweepRunState::not_started: state = "not started"; break;
+      case SweepRunState::config_changed: state = "config changed"; break;
+    }
+    out << run.name << ',' << run.case_name << ',' << state << ',' << run_folder(spec, run).string() << '\n';
+  }
+}
+
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;

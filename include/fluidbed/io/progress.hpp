@@ -13,11 +13,12 @@ class ProgressReporter {
   ProgressReporter(std::ostream& out, std::string label, double end_time_s, double interval_s, bool terminal);
   // Cheap when nothing is due: only reads the clock every few calls.
   void update(double time_s, std::int64_t step, const std::string& extra = "") {
-    if (due(step)) show(time_s, step, extra);
+    if (due(time_s, step)) show(time_s, step, extra);
   }
   // The same in two parts, for callers whose extra text costs something to build: whether a line
-  // is due now, and the line.
-  bool due(std::int64_t step);
+  // is due now, and the line. The first call marks where this reporter's run began (a resumed run
+  // begins at its checkpoint's time: its ETA counts only the simulated time it has done itself).
+  bool due(double time_s, std::int64_t step);
   void show(double time_s, std::int64_t step, const std::string& extra) { print(time_s, step, extra, false); }
   void finish(double time_s, std::int64_t step, const std::string& extra = "");
 
@@ -34,6 +35,7 @@ class ProgressReporter {
   bool terminal_;
   std::chrono::steady_clock::time_point start_, last_print_;
   std::int64_t first_step_ = -1;
+  double first_time_s_ = 0.0;
   std::int64_t calls_ = 0;
 };
 

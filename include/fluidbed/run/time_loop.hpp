@@ -57,7 +57,7 @@ LoopResult time_loop(RunState& state, const Config& config, const StepSettings& 
     if (const auto problem = check_health(state, config, plan, step, t)) observer.blow_up(step, *problem);
     if (!observer.after_step(step, t)) return {LoopEnd::Stopped, step, 0};
     if (const int signal = interrupt_signal()) return {LoopEnd::Interrupted, step, signal};
-    if (progress && progress->due(step)) progress->show(t, step, observer.progress_text());
+    if (progress && progress->due(t, step)) progress->show(t, step, observer.progress_text());
   }
   return {LoopEnd::Finished, plan.last_step, 0};
 }

@@ -47,6 +47,13 @@ enum class SweepRunState { finished, not_started, unfinished, config_changed };
 // finished: final.h5 exists and config.json equals `merged`.
 SweepRunState sweep_run_state(const std::filesystem::path& folder, const nlohmann::json& merged);
 
+// `fluidbed sweep SWEEP.json --list`: the runs in the sweep's order as CSV, header
+// "run,case,state,folder": name, case, state (finished, unfinished, not started, config changed:
+// what the sweep would decide) and folder, last because a path may hold commas (names and cases
+// cannot). Runs nothing and writes nothing. For scripts that need the runs by case
+// (scripts/study/analyze_kept_runs.sh) and for a look at how far a sweep has got.
+void list_sweep(const SweepSpec& spec, std::ostream& out);
+
 // What a sweep does with one run. keep: finished; resume: unfinished and with a checkpoint
 // (continued bit for bit); start: anything else, in a folder cleared of an earlier attempt.
 enum class SweepAction { keep, resume, start };
