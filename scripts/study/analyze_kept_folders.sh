@@ -9,6 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 if [ $# -lt 3 ]; then echo "usage: $0 OUT_DIR FROM_S[-TO_S] CASE=FOLDER [CASE=FOLDER ...]" >&2; exit 2; fi
 out=$1; window=$2; shift 2
+if ! [[ $window =~ ^[0-9]+(\.[0-9]+)?(-[0-9]+(\.[0-9]+)?)?$ ]]; then
+  echo "$0: window \"$window\": expected FROM_S or FROM_S-TO_S in seconds, plain decimals (e.g. 5 or 5-11.5)" >&2; exit 2
+fi
 window_args=(--from "${window%%-*}")
 case $window in *-*) window_args+=(--to "${window#*-}") ;; esac
 dirs=(); cases=()
