@@ -15,16 +15,16 @@ import sys
 if len(sys.argv) < 3:
     sys.exit(__doc__)
 runs = sys.argv[1:]
+# Each window's profiles, read once: (height, x index) -> row.
+windows = [{(round(float(r["height_m"]), 6), int(r["x_index"])): r for r in csv.DictReader(open(d + "/profiles.csv"))}
+           for d in runs]
 for q, se in [("v_z_m_s", "v_z_se_m_s"), ("eps_f", "eps_f_se"), ("uz2_minus_third", "uz2_se")]:
     for z in [0.075, 0.155]:
         ratios = []
         for x in range(10):
-            vals, ses = [], []
-            for d in runs:
-                for r in csv.DictReader(open(d + "/profiles.csv")):
-                    if abs(float(r["height_m"]) - z) < 1e-9 and int(r["x_index"]) == x:
-                        vals.append(float(r[q]))
-                        ses.append(float(r[se]))
+            cells = [w[(z, x)] for w in windows if (z, x) in w]
+            vals = [float(r[q]) for r in cells]
+            ses = [float(r[se]) for r in cells]
             if len(vals) == len(runs) and all(s == s and s > 0 for s in ses):
                 ratios.append(st.stdev(vals) / st.mean(ses))
         if ratios:
