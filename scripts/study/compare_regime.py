@@ -1,10 +1,15 @@
 #!/usr/bin/python3
-"""Two cases' regime measures, each from its own analysis, by the project's rule: a difference is
-real when |a - b| > 2 sqrt(SE_a^2 + SE_b^2) (docs/analysis.md). For cases `fluidbed analyze` cannot
-compare in one call, e.g. runs on different grids (their profile cells differ).
+"""Cases' regime measures, each from its own analysis, by the project's rule: a difference is real
+when |a - b| > 2 sqrt(SE_a^2 + SE_b^2) (docs/analysis.md). For cases `fluidbed analyze` cannot
+compare in one call, e.g. runs on different grids (their profile cells differ), and for the
+regime tables of docs/study.md (--markdown: every case against the first, bold where it differs).
 
   /usr/bin/python3 scripts/study/compare_regime.py A/cases_regime.csv "CASE A" B/cases_regime.csv "CASE B"
+  /usr/bin/python3 scripts/study/compare_regime.py --markdown A "CASE A" B "CASE B" [C "CASE C" ...]
+
+Each table is a cases_regime.csv or the analysis folder that holds one.
 """
+import argparse
 import csv
 import math
 import os
@@ -13,8 +18,23 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from claims import twice_combined_se  # noqa: E402
 
+# (quantity in cases_regime.csv, row name, scale to the shown unit, format of mean and SE)
+TABLE_ROWS = [
+    ("bed_pressure_drop_over_weight", "bed pressure drop / buoyant weight", 1, "{:.3f} ± {:.3f}"),
+    ("relative_pressure_fluctuation", "relative Δp fluctuation", 1, "{:.3f} ± {:.3f}"),
+    ("dominant_frequency", "dominant frequency", 1, "{:.2f} ± {:.2f} Hz"),
+    ("bed_height_mean", "bed height", 1, "{:.3f} ± {:.3f} m"),
+    ("bed_height_std", "its std", 1000, "{:.1f} ± {:.1f} mm"),
+    ("half_solids_height", "half height of the solids profile", 1, "{:.3f} ± {:.3f} m"),
+    ("slug_fraction", "slug fraction", 1, "{:.3f} ± {:.3f}"),
+    ("floor_share", "floor share of the weight", 1, "{:.3f} ± {:.3f}"),
+    ("side_wall_share", "side walls' share", 1, "{:.3f} ± {:.3f}"),
+]
+
 
 def case_measures(path, case):
+    if os.path.isdir(path):
+        path = os.path.join(path, "cases_regime.csv")
     with open(path, newline="") as f:
         rows = {r["quantity"]: r for r in csv.DictReader(f) if r["case"] == case}
     if not rows:
@@ -22,21 +42,63 @@ def case_measures(path, case):
     return rows
 
 
+def estimate(rows, quantity):
+    """(mean, standard error, runs) of one measure; NaN where the analysis has none."""
+    r = rows.get(quantity)
+    if r is None:
+        return math.nan, math.nan, ""
+    return float(r["mean"]), float(r["standard_error"]), r["runs"]
+
+
+def differs(a, b):
+    """True / False by the 2-SE rule, None where either error is unknown."""
+    two_se = twice_combined_se(a[1], b[1])
+    if math.isnan(two_se) or math.isnan(a[0] - b[0]):
+        return None
+    return abs(a[0] - b[0]) > two_se
+
+
+def markdown_table(cases):
+    """cases: [(name, measures)], the first the reference. Bold: differs from it; '(?)': unknown."""
+    lines = ["| quantity | " + " | ".join(f"{name} ({estimate(m, TABLE_ROWS[0][0])[2]} runs)" for name, m in cases)
+             + " |", "|---|" + "---|" * len(cases)]
+    for quantity, label, scale, fmt in TABLE_ROWS:
+        ref = estimate(cases[0][1], quantity)
+        cells = []
+        for i, (_, m) in enumerate(cases):
+            e = estimate(m, quantity)
+            if math.isnan(e[0]):
+                cells.append("-")
+                continue
+            text = fmt.format(e[0] * scale, e[1] * scale).replace("± nan", "± ?")
+            verdict = differs(e, ref) if i > 0 else False
+            cells.append(f"**{text}**" if verdict else text + (" (?)" if verdict is None else ""))
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main():
-    if len(sys.argv) != 5:
-        sys.exit(__doc__)
-    a = case_measures(sys.argv[1], sys.argv[2])
-    b = case_measures(sys.argv[3], sys.argv[4])
-    print(f"{sys.argv[2]} vs {sys.argv[4]}:")
-    for q, ra in a.items():
-        if q not in b:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--markdown", action="store_true", help="a table of every case against the first")
+    p.add_argument("table_and_case", nargs="+", metavar="TABLE CASE")
+    a = p.parse_args()
+    args = a.table_and_case
+    if len(args) % 2 or len(args) < 4 or (not a.markdown and len(args) != 4):
+        p.error("give TABLE CASE pairs: two of them, or two or more with --markdown")
+    cases = [(args[i + 1], case_measures(args[i], args[i + 1])) for i in range(0, len(args), 2)]
+    if a.markdown:
+        print(markdown_table(cases))
+        return
+    (name_a, ma), (name_b, mb) = cases
+    print(f"{name_a} vs {name_b}:")
+    for q, ra in ma.items():
+        if q not in mb:
             continue
-        ma, sa, mb, sb = (float(x) for x in (ra["mean"], ra["standard_error"], b[q]["mean"], b[q]["standard_error"]))
-        two_se = twice_combined_se(sa, sb)
-        verdict = "error unknown" if math.isnan(two_se) or math.isnan(ma - mb) else \
-            ("differs" if abs(ma - mb) > two_se else "no real difference")
-        print(f"  {q:32s} {ma:.4g} ± {sa:.2g} ({ra['runs']} runs) vs {mb:.4g} ± {sb:.2g} ({b[q]['runs']} runs): "
-              f"difference {ma - mb:.3g}, 2 SE {two_se:.3g}: {verdict}")
+        ea, eb = estimate(ma, q), estimate(mb, q)
+        two_se = twice_combined_se(ea[1], eb[1])
+        verdict = {None: "error unknown", True: "differs", False: "no real difference"}[differs(ea, eb)]
+        print(f"  {q:32s} {ea[0]:.4g} ± {ea[1]:.2g} ({ra['runs']} runs) vs {eb[0]:.4g} ± {eb[1]:.2g} "
+              f"({mb[q]['runs']} runs): difference {ea[0] - eb[0]:.3g}, 2 SE {two_se:.3g}: {verdict}")
 
 
 if __name__ == "__main__":

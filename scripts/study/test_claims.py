@@ -62,8 +62,32 @@ def paper_world(c, q, z, x):
     return 0.0
 
 
-def main():
+def regime_table_failures():
+    """compare_regime.py --markdown: bold exactly where a case is more than 2 combined SE from the first."""
+    import compare_regime
+    ref = {"relative_pressure_fluctuation": {"mean": "0.200", "standard_error": "0.010", "runs": "2"},
+           "bed_height_mean": {"mean": "0.180", "standard_error": "0.002", "runs": "2"},
+           "slug_fraction": {"mean": "0.25", "standard_error": "nan", "runs": "2"}}
+    # 0.060 apart against 2 SE = 2 * hypot(0.01, 0.01) = 0.028: differs; 0.004 against 0.0057: does not.
+    other = {"relative_pressure_fluctuation": {"mean": "0.140", "standard_error": "0.010", "runs": "2"},
+             "bed_height_mean": {"mean": "0.176", "standard_error": "0.002", "runs": "2"},
+             "slug_fraction": {"mean": "0.40", "standard_error": "0.05", "runs": "2"}}
+    rows = {line.split(" | ")[0].lstrip("| "): line
+            for line in compare_regime.markdown_table([("a", ref), ("b", other)]).splitlines()}
     failures = []
+    if "**0.140 ± 0.010**" not in rows.get("relative Δp fluctuation", ""):
+        failures.append("regime table: a 6 SE difference is not bold")
+    if "**" in rows.get("bed height", "**"):
+        failures.append("regime table: a 1.4 SE difference is bold")
+    if "(?)" not in rows.get("slug fraction", "") or "**" in rows.get("slug fraction", "**"):
+        failures.append("regime table: an unknown error is not marked unknown")
+    if "| - | - |" not in rows.get("dominant frequency", ""):
+        failures.append("regime table: a measure missing from both analyses is not shown as -")
+    return failures
+
+
+def main():
+    failures = regime_table_failures()
 
     def expect(number, want, folder, **kw):
         got = {c.number: c for c in [claims.claim_4(claims.Study(folder)), claims.claim_5(claims.Study(folder)),
