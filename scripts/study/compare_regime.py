@@ -7,7 +7,7 @@ regime tables of docs/study.md (--markdown: every case against the first, bold w
   /usr/bin/python3 scripts/study/compare_regime.py A/cases_regime.csv "CASE A" B/cases_regime.csv "CASE B"
   /usr/bin/python3 scripts/study/compare_regime.py --markdown A "CASE A" B "CASE B" [C "CASE C" ...]
 
-Each table is a cases_regime.csv or the analysis folder that holds one.
+Each table is a cases_regime.csv, or an analysis folder: its cases_regime.csv, else (one run) its regime.csv.
 """
 import argparse
 import csv
@@ -33,10 +33,16 @@ TABLE_ROWS = [
 
 
 def case_measures(path, case):
+    """The case's measures from cases_regime.csv, or from regime.csv where an analysis of a single run
+    wrote no case table (its value and within-run error, 1 run)."""
     if os.path.isdir(path):
-        path = os.path.join(path, "cases_regime.csv")
+        pooled = os.path.join(path, "cases_regime.csv")
+        path = pooled if os.path.exists(pooled) else os.path.join(path, "regime.csv")
     with open(path, newline="") as f:
         rows = {r["quantity"]: r for r in csv.DictReader(f) if r["case"] == case}
+    for r in rows.values():
+        if "mean" not in r:
+            r.update(mean=r["value"], runs="1")
     if not rows:
         sys.exit(f"{path}: no case named {case!r}")
     return rows
@@ -60,8 +66,10 @@ def differs(a, b):
 
 def markdown_table(cases):
     """cases: [(name, measures)], the first the reference. Bold: differs from it; '(?)': unknown."""
-    lines = ["| quantity | " + " | ".join(f"{name} ({estimate(m, TABLE_ROWS[0][0])[2]} runs)" for name, m in cases)
-             + " |", "|---|" + "---|" * len(cases)]
+    def header(name, measures):
+        runs = estimate(measures, TABLE_ROWS[0][0])[2]
+        return f"{name} ({runs} run{'' if runs == '1' else 's'})"
+    lines = ["| quantity | " + " | ".join(header(name, m) for name, m in cases) + " |", "|---|" + "---|" * len(cases)]
     for quantity, label, scale, fmt in TABLE_ROWS:
         ref = estimate(cases[0][1], quantity)
         cells = []

@@ -83,6 +83,14 @@ def regime_table_failures():
         failures.append("regime table: an unknown error is not marked unknown")
     if "| - | - |" not in rows.get("dominant frequency", ""):
         failures.append("regime table: a measure missing from both analyses is not shown as -")
+    with tempfile.TemporaryDirectory() as folder:
+        with open(os.path.join(folder, "regime.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["run", "case", "quantity", "unit", "value", "standard_error", "batches"])
+            w.writerow(["grid5", "5 x 5 x 50", "bed_height_mean", "m", 0.157, 0.001, 10])
+        got = compare_regime.estimate(compare_regime.case_measures(folder, "5 x 5 x 50"), "bed_height_mean")
+        if got != (0.157, 0.001, "1"):
+            failures.append(f"regime table: a one-run analysis (regime.csv only) read as {got}")
     return failures
 
 
